@@ -1,0 +1,26 @@
+//! Benchmarks for one forward-dynamics evaluation and one RK4 control period.
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use quadleg_plant::{Leg, Plant, PlantConfig, Vec3, dynamics, kinematics};
+
+fn bench(c: &mut Criterion) {
+    let leg = Leg::default();
+    let q = kinematics::ik(&leg, &Vec3::new(-0.63, 0.124, -0.112)).unwrap();
+    let qd = Vec3::new(0.3, -1.2, 2.1);
+    let tau = Vec3::new(0.1, -0.4, 0.2);
+    c.bench_function("forward_dynamics", |b| {
+        b.iter(|| dynamics::forward_dynamics(black_box(&leg), black_box(&q), &qd, &tau))
+    });
+    let mut plant = Plant::new(&leg, &PlantConfig::default(), q).unwrap();
+    c.bench_function("plant_period_10_rk4", |b| {
+        b.iter(|| {
+            plant.state.q = q;
+            plant.state.qd = qd;
+            plant.advance(black_box(&tau), 1e-3)
+        })
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,97 @@
+//! The leg's parameters: MODEL.md §1, Table I, and gravity.
+
+use serde::{Deserialize, Serialize};
+
+use crate::Vec3;
+use crate::error::{Error, require_each, require_finite, require_positive};
+
+/// One slender link: mass, length, COM distance from its joint, and its transverse inertia.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Link {
+    /// Mass in kg.
+    pub mass: f64,
+    /// Length in m, joint to next joint (or to the foot).
+    pub length: f64,
+    /// Distance from the joint to the centre of mass, in m.
+    pub com: f64,
+    /// Inertia about the COM across the rod, in kg·m² (zero along the rod).
+    pub inertia: f64,
+}
+
+/// The whole leg: three links and gravity in the base frame {0} (x0 points up).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Leg {
+    /// Hip (1), thigh (2) and shank (3).
+    pub links: [Link; 3],
+    /// Gravitational acceleration in {0}, m/s².
+    pub gravity: Vec3,
+}
+
+impl Default for Leg {
+    /// The paper's Table I, with g = (−9.81, 0, 0).
+    fn default() -> Self {
+        let rod = |mass: f64, length: f64, com: f64, inertia: f64| Link {
+            mass,
+            length,
+            com,
+            inertia,
+        };
+        Self {
+            links: [
+                rod(0.10, 0.12, 0.060, 1.20e-4),
+                rod(0.30, 0.36, 0.180, 3.24e-3),
+                rod(0.15, 0.36, 0.175, 1.62e-3),
+            ],
+            gravity: Vec3::new(-9.81, 0.0, 0.0),
+        }
+    }
+}
+
+impl Leg {
+    /// The same leg with every mass and inertia scaled by `1 + u` (MODEL.md §2).
+    ///
+    /// Lengths and COM distances stay: the uncertainty is in mass only.
+    pub fn with_mass_uncertainty(&self, u: f64) -> Result<Self, Error> {
+        require_finite("mass_uncertainty", u)?;
+        if u <= -1.0 {
+            return Err(Error::InvalidParameter {
+                name: "mass_uncertainty".into(),
+                value: u,
+                reason: "must be greater than -1 (masses must stay positive)",
+            });
+        }
+        let mut leg = *self;
+        for link in &mut leg.links {
+            link.mass *= 1.0 + u;
+            link.inertia *= 1.0 + u;
+        }
+        Ok(leg)
+    }
+
+    /// Rejects NaN, infinities and non-physical values, naming the culprit.
+    pub fn validate(&self) -> Result<(), Error> {
+        for (i, link) in self.links.iter().enumerate() {
+            let n = i + 1;
+            require_positive(&format!("leg.links[{n}].mass"), link.mass)?;
+            require_positive(&format!("leg.links[{n}].length"), link.length)?;
+            require_positive(&format!("leg.links[{n}].com"), link.com)?;
+            require_positive(&format!("leg.links[{n}].inertia"), link.inertia)?;
+        }
+        require_each("leg.gravity", &self.gravity, require_finite)
+    }
+
+    /// Hip offset l1.
+    pub fn l1(&self) -> f64 {
+        self.links[0].length
+    }
+    /// Thigh length l2.
+    pub fn l2(&self) -> f64 {
+        self.links[1].length
+    }
+    /// Shank length l3.
+    pub fn l3(&self) -> f64 {
+        self.links[2].length
+    }
+}
