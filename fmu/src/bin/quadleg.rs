@@ -1,0 +1,91 @@
+//! `quadleg`: the study command line.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+use clap::{Parser, Subcommand};
+use quadleg::study::{self, Scenario};
+
+#[derive(Parser)]
+#[command(
+    name = "quadleg",
+    version,
+    about = "Quadruped leg controllers: the paper's study and its tools"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run the paper's study (MODEL.md §7) and write summary.json, CSVs, figures and report.md.
+    Study {
+        /// Output directory; an earlier study there is replaced.
+        #[arg(long, default_value = "results")]
+        out: PathBuf,
+        /// Scenario TOML file; the default is the paper's (scenarios/paper.toml).
+        #[arg(long)]
+        scenario: Option<PathBuf>,
+        /// Hide the progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Print the default scenario, with every model parameter, as TOML.
+    Defaults,
+}
+
+fn main() -> ExitCode {
+    match run(Cli::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("quadleg: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<(), quadleg::Error> {
+    match cli.command {
+        Command::Study {
+            out,
+            scenario,
+            quiet,
+        } => {
+            let scenario = match scenario {
+                Some(path) => Scenario::from_file(&path)?,
+                None => Scenario::paper(),
+            };
+            let start = Instant::now();
+            let result = study::run_study(&scenario, !quiet)?;
+            let ran = start.elapsed();
+            study::output::write(&result, &out)?;
+            if !quiet {
+                eprintln!(
+                    "quadleg: {} runs in {:.3} s, written in {:.3} s to {}",
+                    result.runs.len(),
+                    ran.as_secs_f64(),
+                    (start.elapsed() - ran).as_secs_f64(),
+                    out.display()
+                );
+                for c in &result.claims {
+                    let verdict = match c.holds {
+                        Some(true) => "holds",
+                        Some(false) => "does not hold",
+                        None => "not evaluated",
+                    };
+                    eprintln!("  claim {}: {verdict} — {}", c.id, c.text);
+                }
+                eprintln!("  report: {}", out.join("report.md").display());
+            }
+            Ok(())
+        }
+        Command::Defaults => {
+            let text = toml::to_string_pretty(&Scenario::paper())
+                .map_err(|e| quadleg::Error::Config(e.to_string()))?;
+            print!("{text}");
+            Ok(())
+        }
+    }
+}

@@ -1,0 +1,241 @@
+//! Every MODEL.md parameter as one serde struct, with MODEL.md's defaults.
+//!
+//! A scenario file overrides any subset of these fields; unknown keys are errors,
+//! and [`Config::validate`] rejects NaN, infinities and out-of-range values by name.
+
+use quadleg_plant::error::{require_each, require_finite, require_non_negative, require_positive};
+use quadleg_plant::{Leg, PlantConfig, Vec3};
+use serde::{Deserialize, Serialize};
+
+use crate::Error;
+
+/// One closed-loop run's parameters.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Config {
+    /// Control period T in s (zero-order hold).
+    pub control_period: f64,
+    /// Initial foot deviation Δ from the path's start, in m (MODEL.md §5).
+    pub initial_deviation: Vec3,
+    /// The nominal leg; the controllers' model and, scaled by the uncertainty, the plant.
+    pub leg: Leg,
+    pub plant: PlantConfig,
+    pub path: PathConfig,
+    pub tj: TjConfig,
+    pub atj: AtjConfig,
+    pub smc: SmcConfig,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Self {
+            control_period: 1e-3,
+            initial_deviation: Vec3::new(0.020, 0.004, -0.012),
+            leg: Leg::default(),
+            plant: PlantConfig::default(),
+            path: PathConfig::default(),
+            tj: TjConfig::default(),
+            atj: AtjConfig::default(),
+            smc: SmcConfig::default(),
+        }
+    }
+}
+
+/// The trapezoidal time law (paper eq. 28) and the semi-ellipse (MODEL.md §3).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PathConfig {
+    /// Where the foot should be at t = 0, in m.
+    pub start: Vec3,
+    /// Unit direction of the step's height.
+    pub lift_direction: Vec3,
+    /// Unit direction of the step's length.
+    pub step_direction: Vec3,
+    /// Step length S in m.
+    pub step_length: f64,
+    /// Step height H in m.
+    pub step_height: f64,
+    /// Acceleration time t_a in s.
+    pub accel_time: f64,
+    /// Acceleration a of the time law, in m/s² (of the path parameter s).
+    pub acceleration: f64,
+    /// Duration t_f in s; also the length of a run.
+    pub duration: f64,
+}
+
+impl Default for PathConfig {
+    fn default() -> Self {
+        Self {
+            start: Vec3::new(-0.65, 0.12, -0.10),
+            lift_direction: Vec3::x(),
+            step_direction: Vec3::z(),
+            step_length: 0.20,
+            step_height: 0.10,
+            accel_time: 0.5,
+            acceleration: 0.1,
+            duration: 3.0,
+        }
+    }
+}
+
+/// Transpose Jacobian (paper eq. 12).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TjConfig {
+    pub kp: Vec3,
+    pub kd: Vec3,
+}
+
+impl Default for TjConfig {
+    fn default() -> Self {
+        Self {
+            kp: Vec3::repeat(700.0),
+            kd: Vec3::repeat(7.0),
+        }
+    }
+}
+
+/// Adaptive transpose Jacobian (paper eqs. 16–25, per axis).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct AtjConfig {
+    pub gamma_pp: Vec3,
+    pub gamma_pi: Vec3,
+    pub gamma_dp: Vec3,
+    pub gamma_di: Vec3,
+    pub delta_p: f64,
+    pub delta_d: f64,
+    /// K_PI at t = 0.
+    pub kp_init: Vec3,
+    /// K_dI at t = 0.
+    pub kd_init: Vec3,
+    /// Reference model natural frequency ω_n, rad/s.
+    pub omega_n: f64,
+    /// Reference model damping ratio ζ.
+    pub zeta: f64,
+}
+
+impl Default for AtjConfig {
+    fn default() -> Self {
+        let gamma_p = Vec3::new(20000.0, 20000.0, 40000.0);
+        let gamma_d = Vec3::new(300.0, 3000.0, 200.0);
+        Self {
+            gamma_pp: gamma_p,
+            gamma_pi: gamma_p,
+            gamma_dp: gamma_d,
+            gamma_di: gamma_d,
+            delta_p: 0.04,
+            delta_d: 0.04,
+            kp_init: Vec3::repeat(700.0),
+            kd_init: Vec3::repeat(7.0),
+            omega_n: 100.0,
+            zeta: 0.9,
+        }
+    }
+}
+
+/// Sliding mode control (paper eqs. 3–11, with eq. 8's signs made consistent).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SmcConfig {
+    /// Sliding-surface slope λ (diagonal).
+    pub lambda: Vec3,
+    /// Reaching rate η.
+    pub eta: Vec3,
+    /// Uncertainty bound F_un; the switching gain is K = η + F_un.
+    pub uncertainty_bound: Vec3,
+    /// Boundary-layer width Φ of tanh(s/Φ).
+    pub boundary_layer: f64,
+}
+
+impl Default for SmcConfig {
+    fn default() -> Self {
+        Self {
+            lambda: Vec3::repeat(10.0),
+            eta: Vec3::repeat(10.0),
+            uncertainty_bound: Vec3::zeros(),
+            boundary_layer: 0.05,
+        }
+    }
+}
+
+impl SmcConfig {
+    /// The switching gain K = η + F_un (paper eq. 11 at equality).
+    pub fn switching_gain(&self) -> Vec3 {
+        self.eta + self.uncertainty_bound
+    }
+}
+
+impl Config {
+    /// The number of control periods in one run, N = t_f / T.
+    pub fn ticks(&self) -> u64 {
+        (self.path.duration / self.control_period).round() as u64
+    }
+
+    /// Checks every field; the error names the first bad one.
+    pub fn validate(&self) -> Result<(), Error> {
+        require_positive("control_period", self.control_period)?;
+        require_each("initial_deviation", &self.initial_deviation, require_finite)?;
+        self.leg.validate()?;
+        self.plant.validate()?;
+        self.path.validate()?;
+        let periods = self.path.duration / self.control_period;
+        if (periods - periods.round()).abs() > 1e-6 * periods.max(1.0) {
+            return Err(Error::Config(format!(
+                "path.duration = {} s is not a whole number of control periods of {} s",
+                self.path.duration, self.control_period
+            )));
+        }
+        let nonneg = require_non_negative;
+        require_each("tj.kp", &self.tj.kp, nonneg)?;
+        require_each("tj.kd", &self.tj.kd, nonneg)?;
+        let a = &self.atj;
+        for (name, v) in [
+            ("atj.gamma_pp", a.gamma_pp),
+            ("atj.gamma_pi", a.gamma_pi),
+            ("atj.gamma_dp", a.gamma_dp),
+            ("atj.gamma_di", a.gamma_di),
+            ("atj.kp_init", a.kp_init),
+            ("atj.kd_init", a.kd_init),
+        ] {
+            require_each(name, &v, nonneg)?;
+        }
+        nonneg("atj.delta_p", a.delta_p)?;
+        nonneg("atj.delta_d", a.delta_d)?;
+        require_positive("atj.omega_n", a.omega_n)?;
+        require_positive("atj.zeta", a.zeta)?;
+        let s = &self.smc;
+        require_each("smc.lambda", &s.lambda, require_positive)?;
+        require_each("smc.eta", &s.eta, nonneg)?;
+        require_each("smc.uncertainty_bound", &s.uncertainty_bound, nonneg)?;
+        require_positive("smc.boundary_layer", s.boundary_layer)?;
+        Ok(())
+    }
+}
+
+impl PathConfig {
+    pub fn validate(&self) -> Result<(), Error> {
+        require_each("path.start", &self.start, require_finite)?;
+        for (name, v) in [
+            ("path.lift_direction", self.lift_direction),
+            ("path.step_direction", self.step_direction),
+        ] {
+            require_each(name, &v, require_finite)?;
+            if v.norm() == 0.0 {
+                return Err(Error::Config(format!("{name} must not be the zero vector")));
+            }
+        }
+        require_non_negative("path.step_length", self.step_length)?;
+        require_non_negative("path.step_height", self.step_height)?;
+        require_positive("path.accel_time", self.accel_time)?;
+        require_positive("path.acceleration", self.acceleration)?;
+        require_positive("path.duration", self.duration)?;
+        if self.duration < 2.0 * self.accel_time {
+            return Err(Error::Config(format!(
+                "path.duration = {} s must be at least twice path.accel_time = {} s",
+                self.duration, self.accel_time
+            )));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,123 @@
+//! The three trajectory-tracking controllers behind one interface (MODEL.md §4).
+//!
+//! A controller sees only what a real one would: the time and the measured joint
+//! state. It owns its copy of the path and, for SMC, the nominal model.
+
+mod atj;
+pub mod reference_model;
+mod smc;
+mod tj;
+
+use std::fmt;
+use std::str::FromStr;
+
+use quadleg_plant::Vec3;
+use serde::{Deserialize, Serialize};
+
+pub use atj::{AdaptiveGains, Atj};
+pub use smc::Smc;
+pub use tj::{Tj, transpose_jacobian_law};
+
+use crate::Error;
+use crate::config::Config;
+use crate::path::Path;
+
+/// What a controller outputs each tick: the torque and the Cartesian gains it used.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Command {
+    pub tau: Vec3,
+    /// Proportional gains K_p (zero for SMC, which has none).
+    pub kp: Vec3,
+    /// Derivative gains K_d (zero for SMC).
+    pub kd: Vec3,
+}
+
+/// One control law: measured (t, q, q̇) in, torque out.
+pub trait Controller {
+    /// Computes τ_k from the measurement at t_k, and advances any internal state to t_{k+1}.
+    fn step(&mut self, t: f64, q: &Vec3, qd: &Vec3) -> Result<Command, Error>;
+}
+
+/// Which controller to run; the names are the paper's.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+pub enum ControllerKind {
+    SMC,
+    TJ,
+    ATJ,
+}
+
+impl ControllerKind {
+    pub const ALL: [Self; 3] = [Self::SMC, Self::TJ, Self::ATJ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::SMC => "SMC",
+            Self::TJ => "TJ",
+            Self::ATJ => "ATJ",
+        }
+    }
+}
+
+impl fmt::Display for ControllerKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for ControllerKind {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self, Error> {
+        Self::ALL
+            .into_iter()
+            .find(|k| k.name().eq_ignore_ascii_case(s))
+            .ok_or_else(|| {
+                Error::Config(format!(
+                    "unknown controller `{s}`: expected one of SMC, TJ, ATJ"
+                ))
+            })
+    }
+}
+
+/// Any of the three, by value: cloneable and serialisable, so a run's state can be saved.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum AnyController {
+    Smc(Smc),
+    Tj(Tj),
+    Atj(Atj),
+}
+
+impl AnyController {
+    /// A fresh controller of `kind`, configured from `config` (which must be valid).
+    pub fn new(kind: ControllerKind, config: &Config) -> Self {
+        let path = Path::new(&config.path);
+        match kind {
+            ControllerKind::SMC => Self::Smc(Smc::new(config.leg, path, config.smc)),
+            ControllerKind::TJ => Self::Tj(Tj::new(config.leg, path, config.tj)),
+            ControllerKind::ATJ => Self::Atj(Atj::new(
+                config.leg,
+                path,
+                config.atj,
+                config.control_period,
+            )),
+        }
+    }
+
+    pub fn kind(&self) -> ControllerKind {
+        match self {
+            Self::Smc(_) => ControllerKind::SMC,
+            Self::Tj(_) => ControllerKind::TJ,
+            Self::Atj(_) => ControllerKind::ATJ,
+        }
+    }
+}
+
+impl Controller for AnyController {
+    #[inline]
+    fn step(&mut self, t: f64, q: &Vec3, qd: &Vec3) -> Result<Command, Error> {
+        match self {
+            Self::Smc(c) => c.step(t, q, qd),
+            Self::Tj(c) => c.step(t, q, qd),
+            Self::Atj(c) => c.step(t, q, qd),
+        }
+    }
+}

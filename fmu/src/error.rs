@@ -1,0 +1,21 @@
+//! The controller library's error type: every failure names what was wrong.
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Error {
+    /// A leg-model failure: an unreachable point, a bad parameter, divergence.
+    #[error(transparent)]
+    Model(#[from] quadleg_plant::Error),
+    /// A configuration that cannot be run.
+    #[error("invalid configuration: {0}")]
+    Config(String),
+    /// A controller could not compute a torque.
+    #[error("{controller} controller failed at t = {t} s: {reason}")]
+    Control {
+        controller: &'static str,
+        t: f64,
+        reason: String,
+    },
+    /// An input (measurement) that is NaN or infinite.
+    #[error("non-finite measurement `{name}` = {value} at t = {t} s")]
+    NonFiniteInput { name: String, value: f64, t: f64 },
+}

@@ -1,0 +1,16 @@
+//! quadleg's controllers, path, metrics and study, and (later) the FMU around them.
+//!
+//! Everything follows `MODEL.md`. The leg itself lives in the `quadleg-plant` crate.
+
+pub mod config;
+pub mod control;
+mod error;
+pub mod metrics;
+pub mod path;
+pub mod sim;
+
+pub use config::Config;
+pub use control::{AnyController, Command, Controller, ControllerKind};
+pub use error::Error;
+pub use sim::{ClosedLoop, Sample};
+pub mod study;

@@ -1,0 +1,12 @@
+//! The paper's study (MODEL.md §7): scenarios, the parallel runner, the claims, and
+//! the report with its tables, CSV series and figures.
+
+pub mod claims;
+pub mod figures;
+pub mod output;
+pub mod results;
+pub mod runner;
+pub mod scenario;
+
+pub use runner::{Study, run_case, run_study};
+pub use scenario::Scenario;

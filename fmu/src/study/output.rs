@@ -1,0 +1,285 @@
+//! Writes a study to disk: `summary.json`, per-run CSV series, figures and `report.md`.
+//!
+//! Everything is written into a staging directory beside the target and moved into
+//! place only when all of it succeeded, so a failure leaves no partial output.
+
+use std::fmt::Write as _;
+use std::fs;
+use std::io::{BufWriter, Write};
+use std::path::{Path as FsPath, PathBuf};
+
+use serde_json::json;
+
+use super::claims::Claim;
+use super::figures;
+use super::results::{Run, RunRecord};
+use super::runner::Study;
+use crate::Error;
+
+fn io(what: &FsPath) -> impl Fn(std::io::Error) -> Error + '_ {
+    move |e| Error::Config(format!("cannot write {}: {e}", what.display()))
+}
+
+/// Writes the study to `out`, replacing an earlier study there.
+///
+/// Refuses to replace a non-empty directory that is not a study's output.
+pub fn write(study: &Study, out: &FsPath) -> Result<(), Error> {
+    if out.is_dir()
+        && fs::read_dir(out).map_err(io(out))?.next().is_some()
+        && !out.join("summary.json").is_file()
+    {
+        return Err(Error::Config(format!(
+            "{} exists and does not hold a previous study (no summary.json); choose another --out",
+            out.display()
+        )));
+    }
+    let parent = out
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(FsPath::new("."));
+    fs::create_dir_all(parent).map_err(io(parent))?;
+    let name = out
+        .file_name()
+        .map_or("results".into(), |n| n.to_string_lossy().into_owned());
+    let staging = parent.join(format!(".{name}.partial-{}", std::process::id()));
+    let result =
+        write_all(study, &staging).and_then(|()| swap_into_place(&staging, out, parent, &name));
+    if result.is_err() {
+        let _ = fs::remove_dir_all(&staging);
+    }
+    result
+}
+
+fn swap_into_place(
+    staging: &FsPath,
+    out: &FsPath,
+    parent: &FsPath,
+    name: &str,
+) -> Result<(), Error> {
+    let old = parent.join(format!(".{name}.old-{}", std::process::id()));
+    if out.exists() {
+        fs::rename(out, &old).map_err(io(out))?;
+    }
+    fs::rename(staging, out).map_err(io(out))?;
+    if old.exists() {
+        fs::remove_dir_all(&old).map_err(io(&old))?;
+    }
+    Ok(())
+}
+
+fn write_all(study: &Study, dir: &FsPath) -> Result<(), Error> {
+    let runs_dir = dir.join("runs");
+    let fig_dir = dir.join("figures");
+    for d in [dir, &runs_dir, &fig_dir] {
+        fs::create_dir_all(d).map_err(io(d))?;
+    }
+    for run in &study.runs {
+        write_csv(run, &dir.join(&run.record.csv))?;
+    }
+    let figures = figures::all(study);
+    for figure in &figures {
+        figure
+            .save(&fig_dir)
+            .map_err(|e| Error::Config(format!("cannot draw a figure: {e}")))?;
+    }
+    let summary = json!({
+        "generator": concat!("quadleg ", env!("CARGO_PKG_VERSION")),
+        "units": "SI (m, kg, s, rad, N·m, J); mass_uncertainty as a fraction; deviation_mm in mm",
+        "runs": study.results.runs,
+        "claims": study.claims,
+        "scenario": study.scenario,
+    });
+    let text = serde_json::to_string_pretty(&summary).map_err(|e| Error::Config(e.to_string()))?;
+    let path = dir.join("summary.json");
+    fs::write(&path, text + "\n").map_err(io(&path))?;
+    let path = dir.join("report.md");
+    fs::write(&path, report(study)).map_err(io(&path))
+}
+
+/// The CSV header: one column per scalar, in the order of [`write_csv`].
+pub const CSV_HEADER: &str = "t,q1,q2,q3,qd1,qd2,qd3,px,py,pz,pdx,pdy,pdz,ex,ey,ez,\
+tau1,tau2,tau3,kp_x,kp_y,kp_z,kd_x,kd_y,kd_z";
+
+fn write_csv(run: &Run, path: &FsPath) -> Result<(), Error> {
+    let file = fs::File::create(path).map_err(io(path))?;
+    let mut w = BufWriter::new(file);
+    let last = run.samples.len().saturating_sub(1);
+    let mut line = String::with_capacity(512);
+    writeln!(w, "{CSV_HEADER}").map_err(io(path))?;
+    for (i, s) in run.samples.iter().enumerate() {
+        line.clear();
+        let _ = write!(line, "{}", s.t);
+        for v in [s.q, s.qd, s.p, s.p_d, s.e] {
+            let _ = write!(line, ",{},{},{}", v.x, v.y, v.z);
+        }
+        if i == last {
+            // No torque is computed at t_f: the run ends there.
+            line.push_str(",,,,,,,,,");
+        } else {
+            for v in [s.tau, s.kp, s.kd] {
+                let _ = write!(line, ",{},{},{}", v.x, v.y, v.z);
+            }
+        }
+        writeln!(w, "{line}").map_err(io(path))?;
+    }
+    w.flush().map_err(io(path))
+}
+
+fn mm3(v: &[f64; 3]) -> String {
+    format!("{:.3} / {:.3} / {:.3}", v[0] * 1e3, v[1] * 1e3, v[2] * 1e3)
+}
+
+fn verdict(c: &Claim) -> &'static str {
+    match c.holds {
+        Some(true) => "**holds**",
+        Some(false) => "**does not hold**",
+        None => "not evaluated",
+    }
+}
+
+fn dev(d: &[f64; 3]) -> String {
+    format!("({}, {}, {})", d[0], d[1], d[2])
+}
+
+fn run_row(r: &RunRecord) -> String {
+    format!(
+        "| {} | {} | {:.0} % | {} | {:.3} | {:.4} | {} | {:.3} / {:.3} / {:.3} | {} |",
+        r.controller,
+        dev(&r.deviation_mm),
+        r.mass_uncertainty * 100.0,
+        mm3(&r.rmse),
+        r.rmse_norm * 1e3,
+        r.energy,
+        mm3(&r.overshoot),
+        r.peak_torque[0],
+        r.peak_torque[1],
+        r.peak_torque[2],
+        mm3(&r.max_error_after_settle),
+    )
+}
+
+const RUN_TABLE_HEAD: &str = "| controller | Δ (mm) | u | RMSE x / y / z (mm) | RMSE norm (mm) | energy (J) | overshoot x / y / z (mm) | peak τ1 / τ2 / τ3 (N·m) | max \\|e\\| after 0.2 s x / y / z (mm) |\n|---|---|---|---|---|---|---|---|---|\n";
+
+fn figure(md: &mut String, stem: &str, caption: &str) {
+    let _ = writeln!(
+        md,
+        "![{caption}](figures/{stem}.png)\n\n*{caption}* ([SVG](figures/{stem}.svg))\n"
+    );
+}
+
+/// The Markdown report: claims first, then each figure with the numbers behind it.
+pub fn report(study: &Study) -> String {
+    let r = &study.results;
+    let mut md = String::new();
+    let _ = writeln!(
+        md,
+        "# quadleg study report\n\nA reproduction of Shojaei, Rahmanei & Sadati's comparison of SMC, TJ and ATJ on a 3-DOF quadruped leg, with every equation and default fixed by `MODEL.md`. {} runs of {} s at T = {} ms. Every number below was measured in this run; each verdict is computed from those numbers by the rule shown.\n",
+        r.runs.len(),
+        study.scenario.model.path.duration,
+        study.scenario.model.control_period * 1e3
+    );
+    md.push_str("## The paper's claims\n\n| # | claim | rule | verdict |\n|---|---|---|---|\n");
+    for c in &study.claims {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} |",
+            c.id,
+            c.text,
+            c.rule,
+            verdict(c)
+        );
+    }
+    md.push_str("\nThe evidence behind each verdict, as measured:\n\n");
+    for c in &study.claims {
+        let evidence = serde_json::to_string_pretty(&c.evidence).unwrap_or_default();
+        let _ = writeln!(
+            md,
+            "**Claim {}** — {}\n\n```json\n{evidence}\n```\n",
+            c.id,
+            verdict(c)
+        );
+    }
+
+    md.push_str("## Nominal run (Figs. 6 and 7)\n\n");
+    let _ = writeln!(
+        md,
+        "Initial deviation Δ = {} mm, no mass uncertainty.\n",
+        dev(&r.nominal_deviation_mm)
+    );
+    md.push_str(RUN_TABLE_HEAD);
+    for k in &r.controllers {
+        if let Some(run) = r.nominal(*k) {
+            let _ = writeln!(md, "{}", run_row(run));
+        }
+    }
+    md.push('\n');
+    figure(
+        &mut md,
+        "fig6a_path_xz",
+        "Fig. 6a: the foot path in the x–z plane",
+    );
+    figure(
+        &mut md,
+        "fig6b_time_histories",
+        "Fig. 6b: x, y and z against time",
+    );
+    figure(
+        &mut md,
+        "fig7_rmse_energy",
+        "Fig. 7: RMSE per axis and control energy",
+    );
+    figure(&mut md, "torques", "Joint torques of the nominal run");
+    figure(
+        &mut md,
+        "atj_gains",
+        "ATJ's adapted gains K_p and K_d in the nominal run",
+    );
+
+    md.push_str("## Initial deviation (Fig. 8)\n\nΔk = k·(5, 1, −3) mm, no mass uncertainty.\n\n");
+    md.push_str(RUN_TABLE_HEAD);
+    for k in &r.controllers {
+        for run in r.deviation_series(*k).unwrap_or_default() {
+            let _ = writeln!(md, "{}", run_row(run));
+        }
+    }
+    md.push('\n');
+    figure(
+        &mut md,
+        "fig8_rmse_vs_deviation",
+        "Fig. 8: RMSE per axis against the initial deviation",
+    );
+
+    let _ = writeln!(
+        md,
+        "## Mass uncertainty (Fig. 9)\n\nThe plant's masses and inertias × (1 + u), at Δ = {} mm; SMC keeps the nominal model.\n",
+        dev(&r.nominal_deviation_mm)
+    );
+    md.push_str(RUN_TABLE_HEAD);
+    for k in &r.controllers {
+        for run in r.mass_series(*k).unwrap_or_default() {
+            let _ = writeln!(md, "{}", run_row(run));
+        }
+    }
+    md.push('\n');
+    figure(
+        &mut md,
+        "fig9_rmse_vs_mass",
+        "Fig. 9: RMSE per axis against mass uncertainty",
+    );
+
+    md.push_str(
+        "## Files\n\n- `summary.json`: every run's metrics and the claims with their evidence (SI units).\n- `runs/*.csv`: each run's time series (t, q, q̇, p, p_d, e, τ, K_p, K_d); the last row, at t_f, has no torque.\n- `figures/`: every figure as SVG and PNG.\n",
+    );
+    md
+}
+
+/// The files a study writes, relative to its output directory (for tests and the CLI).
+pub fn expected_files(study: &Study) -> Vec<PathBuf> {
+    let mut files = vec![PathBuf::from("summary.json"), PathBuf::from("report.md")];
+    files.extend(study.runs.iter().map(|r| PathBuf::from(&r.record.csv)));
+    for f in figures::all(study) {
+        files.push(PathBuf::from(format!("figures/{}.svg", f.stem)));
+        files.push(PathBuf::from(format!("figures/{}.png", f.stem)));
+    }
+    files
+}

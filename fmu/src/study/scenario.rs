@@ -1,0 +1,136 @@
+//! The study's scenario set, read from TOML (`scenarios/paper.toml` is the default).
+
+use std::path::Path as FsPath;
+
+use quadleg_plant::Vec3;
+use serde::{Deserialize, Serialize};
+
+use crate::Error;
+use crate::config::Config;
+use crate::control::ControllerKind;
+
+/// The default scenario file, shipped in the repository and compiled in.
+pub const PAPER_SCENARIO: &str = include_str!("../../../scenarios/paper.toml");
+
+/// Which runs make up a study (MODEL.md §7), and the model they share.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Controllers to compare, by name.
+    pub controllers: Vec<String>,
+    /// The nominal initial deviation (Δ4), in mm.
+    pub nominal_deviation_mm: [f64; 3],
+    /// The initial-deviation sweep (Table IV), in mm, run with no mass uncertainty.
+    pub deviation_sweep_mm: Vec<[f64; 3]>,
+    /// The mass-uncertainty sweep, as fractions, run at the nominal deviation.
+    pub mass_sweep: Vec<f64>,
+    /// Overrides of any model parameter; omitted fields keep MODEL.md's defaults.
+    /// `initial_deviation` and `plant.mass_uncertainty` are set by the sweeps.
+    #[serde(default)]
+    pub model: Config,
+}
+
+impl Scenario {
+    /// The paper's study.
+    pub fn paper() -> Self {
+        Self::from_toml(PAPER_SCENARIO, "scenarios/paper.toml")
+            .expect("the shipped scenario parses")
+    }
+
+    /// Parses and validates a scenario; `origin` names it in errors.
+    pub fn from_toml(text: &str, origin: &str) -> Result<Self, Error> {
+        let scenario: Self = toml::from_str(text)
+            .map_err(|e| Error::Config(format!("{origin}: {}", e.to_string().trim_end())))?;
+        scenario
+            .validate()
+            .map_err(|e| Error::Config(format!("{origin}: {e}")))?;
+        Ok(scenario)
+    }
+
+    pub fn from_file(path: &FsPath) -> Result<Self, Error> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| Error::Config(format!("cannot read scenario {}: {e}", path.display())))?;
+        Self::from_toml(&text, &path.display().to_string())
+    }
+
+    /// The controllers, parsed; an unknown name is an error that lists the valid ones.
+    pub fn controller_kinds(&self) -> Result<Vec<ControllerKind>, Error> {
+        self.controllers.iter().map(|name| name.parse()).collect()
+    }
+
+    pub fn nominal_deviation(&self) -> Vec3 {
+        mm(self.nominal_deviation_mm)
+    }
+
+    /// Every (deviation, mass uncertainty) pair to run, each once, in a stable order.
+    pub fn cases(&self) -> Vec<Case> {
+        let mut cases: Vec<Case> = Vec::new();
+        let mut push = |deviation_mm: [f64; 3], mass_uncertainty: f64| {
+            let case = Case {
+                deviation_mm,
+                mass_uncertainty,
+            };
+            if !cases.contains(&case) {
+                cases.push(case);
+            }
+        };
+        for &d in &self.deviation_sweep_mm {
+            push(d, 0.0);
+        }
+        for &u in &self.mass_sweep {
+            push(self.nominal_deviation_mm, u);
+        }
+        cases
+    }
+
+    /// The model for one case.
+    pub fn config_for(&self, case: &Case) -> Config {
+        let mut config = self.model.clone();
+        config.initial_deviation = mm(case.deviation_mm);
+        config.plant.mass_uncertainty = case.mass_uncertainty;
+        config
+    }
+
+    fn validate(&self) -> Result<(), Error> {
+        if self.controllers.is_empty() {
+            return Err(Error::Config(
+                "`controllers` must name at least one controller".into(),
+            ));
+        }
+        self.controller_kinds()?;
+        let finite = |name: &str, x: f64| {
+            if x.is_finite() {
+                Ok(())
+            } else {
+                Err(Error::Config(format!(
+                    "`{name}` contains {x}, which is not a finite number"
+                )))
+            }
+        };
+        for x in self.nominal_deviation_mm {
+            finite("nominal_deviation_mm", x)?;
+        }
+        for x in self.deviation_sweep_mm.iter().flatten() {
+            finite("deviation_sweep_mm", *x)?;
+        }
+        for &u in &self.mass_sweep {
+            finite("mass_sweep", u)?;
+        }
+        // Every case's model must be runnable: catch a bad value before any run starts.
+        for case in self.cases() {
+            self.config_for(&case).validate()?;
+        }
+        Ok(())
+    }
+}
+
+/// One (initial deviation, mass uncertainty) combination.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Case {
+    pub deviation_mm: [f64; 3],
+    pub mass_uncertainty: f64,
+}
+
+fn mm(v: [f64; 3]) -> Vec3 {
+    Vec3::from(v) * 1e-3
+}
