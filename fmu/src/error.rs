@@ -6,7 +6,7 @@ pub enum Error {
     #[error(transparent)]
     Model(#[from] quadleg_plant::Error),
     /// A configuration that cannot be run.
-    #[error("invalid configuration: {0}")]
+    #[error("{0}")]
     Config(String),
     /// A controller could not compute a torque.
     #[error("{controller} controller failed at t = {t} s: {reason}")]

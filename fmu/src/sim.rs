@@ -60,10 +60,9 @@ pub fn check_path_reachable(config: &Config) -> Result<(), Error> {
 
 /// The initial joint state q(0) = IK(p_start + Δ) (MODEL.md §5).
 pub fn initial_joints(config: &Config) -> Result<Vec3, Error> {
-    Ok(ik(
-        &config.leg,
-        &(config.path.start + config.initial_deviation),
-    )?)
+    let p0 = config.path.start + config.initial_deviation;
+    ik(&config.leg, &p0)
+        .map_err(|e| Error::Config(format!("the initial foot position p_start + Δ: {e}")))
 }
 
 impl ClosedLoop {

@@ -160,11 +160,17 @@ fn atj_errors_are_taken_against_the_reference_model() {
     let first = atj.step(0.0, &q, &Vec3::zeros()).unwrap();
     assert!(first.tau.norm() < 1e-12, "{}", first.tau);
     let reference = atj.reference.expect("started on the first tick");
-    assert!(close(
-        &reference.position,
-        &(Path::new(&PathConfig::default()).eval(0.0).p * 0.0 + reference.position),
-        0.0
-    ));
+    // It started at the measured foot at rest and took one step towards p_d(0).
+    let foot = fk(&leg, &q);
+    let (phi, gamma) = discretise(100.0, 0.9, 1e-3);
+    let target = Path::new(&PathConfig::default()).eval(0.0).p;
+    for i in 0..3 {
+        let x = phi * Vector2::new(foot[i], 0.0) + gamma * target[i];
+        assert!(
+            (reference.position[i] - x.x).abs() < 1e-15
+                && (reference.velocity[i] - x.y).abs() < 1e-12
+        );
+    }
     // After one tick it has moved towards p_d(0).
     let second = atj.step(1e-3, &q, &Vec3::zeros()).unwrap();
     assert!(second.tau.norm() > 0.0);
@@ -240,7 +246,10 @@ fn smc_with_a_perfect_model_and_no_initial_error_tracks_within_a_micrometre() {
     let (half, quarter) = (smc_worst_error(5e-4), smc_worst_error(2.5e-4));
     assert!(half < 1e-6, "max |e| = {half:e} m at T = 0.5 ms");
     let order = (half / quarter).log2();
-    assert!((0.9..1.1).contains(&order), "error order in T: {order} ({half:e} → {quarter:e})");
+    assert!(
+        (0.9..1.1).contains(&order),
+        "error order in T: {order} ({half:e} → {quarter:e})"
+    );
     let default = smc_worst_error(1e-3);
     assert!(default < 2e-6, "max |e| = {default:e} m at T = 1 ms");
 }

@@ -108,14 +108,16 @@ pub fn coriolis_matrix(leg: &Leg, q: &Vec3, qd: &Vec3) -> Mat3 {
 }
 
 /// The gravity torque G(q) = ∂U/∂q = −Σ mᵢ Jcᵢᵀ g.
+///
+/// [`arm_jacobian`] is linear in its three lengths, so the mass-weighted sum of the
+/// three COM Jacobians is one Jacobian of the mass-weighted lengths.
 #[inline]
 pub fn gravity_from(leg: &Leg, t: &Trig) -> Vec3 {
     let [k1, k2, k3] = leg.links;
-    let g = leg.gravity;
-    let l1 = k1.length;
-    -(arm_jacobian(k1.com, 0.0, 0.0, t).tr_mul(&(g * k1.mass))
-        + arm_jacobian(l1, k2.com, 0.0, t).tr_mul(&(g * k2.mass))
-        + arm_jacobian(l1, k2.length, k3.com, t).tr_mul(&(g * k3.mass)))
+    let offset = k1.mass * k1.com + (k2.mass + k3.mass) * k1.length;
+    let thigh = k2.mass * k2.com + k3.mass * k2.length;
+    let shank = k3.mass * k3.com;
+    -arm_jacobian(offset, thigh, shank, t).tr_mul(&leg.gravity)
 }
 
 /// G(q).

@@ -79,6 +79,8 @@ impl FromStr for ControllerKind {
 }
 
 /// Any of the three, by value: cloneable and serialisable, so a run's state can be saved.
+// There is one per loop, held by value so that saving a loop's state is a plain clone.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum AnyController {
     Smc(Smc),

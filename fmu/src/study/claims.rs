@@ -62,10 +62,15 @@ fn nominal3(r: &StudyResults) -> Option<[&RunRecord; 3]> {
     Some([r.nominal(SMC)?, r.nominal(TJ)?, r.nominal(ATJ)?])
 }
 
+fn nominal_tj_atj(r: &StudyResults) -> Option<[&RunRecord; 2]> {
+    Some([r.nominal(TJ)?, r.nominal(ATJ)?])
+}
+
 const NEEDS_NOMINAL: &str = "the nominal runs of SMC, TJ and ATJ";
+const NEEDS_TJ_ATJ: &str = "the nominal runs of TJ and ATJ";
 
 pub fn claim1(r: &StudyResults) -> Claim {
-    let v = nominal3(r).map(|[_, tj, atj]| {
+    let v = nominal_tj_atj(r).map(|[tj, atj]| {
         let (o_tj, o_atj) = (tj.overshoot_norm(), atj.overshoot_norm());
         (
             o_atj < o_tj,
@@ -75,7 +80,7 @@ pub fn claim1(r: &StudyResults) -> Claim {
             }),
         )
     });
-    claim(1, v, NEEDS_NOMINAL)
+    claim(1, v, NEEDS_TJ_ATJ)
 }
 
 pub fn claim2(r: &StudyResults) -> Claim {
@@ -96,7 +101,7 @@ pub fn claim2(r: &StudyResults) -> Claim {
 }
 
 pub fn claim3(r: &StudyResults) -> Claim {
-    let v = nominal3(r).map(|[_, tj, atj]| {
+    let v = nominal_tj_atj(r).map(|[tj, atj]| {
         let gap = (atj.rmse_norm - tj.rmse_norm).abs();
         let close = gap <= 0.25 * tj.rmse_norm;
         let cheaper = atj.energy < tj.energy;
@@ -112,7 +117,7 @@ pub fn claim3(r: &StudyResults) -> Claim {
             }),
         )
     });
-    claim(3, v, NEEDS_NOMINAL)
+    claim(3, v, NEEDS_TJ_ATJ)
 }
 
 fn spread(runs: &[&RunRecord]) -> f64 {

@@ -118,8 +118,12 @@ impl Scenario {
         }
         // Every case's model must be runnable: catch a bad value before any run starts.
         for case in self.cases() {
-            self.config_for(&case).validate()?;
+            let config = self.config_for(&case);
+            config.validate()?;
+            crate::sim::initial_joints(&config)
+                .map_err(|e| Error::Config(format!("deviation {:?} mm: {e}", case.deviation_mm)))?;
         }
+        crate::sim::check_path_reachable(&self.model)?;
         Ok(())
     }
 }

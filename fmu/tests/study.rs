@@ -1,0 +1,310 @@
+//! The study end to end: scenario parsing, the runs, the files, and bad input.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use quadleg::study::{Scenario, output, run_study};
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("quadleg-test-{name}-{}", std::process::id()));
+    let _ = fs::remove_dir_all(&dir);
+    fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn quadleg(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_quadleg"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// A small scenario: two deviations and three masses, 0.5 s each.
+const SMALL: &str = r#"
+controllers = ["SMC", "TJ", "ATJ"]
+nominal_deviation_mm = [20.0, 4.0, -12.0]
+deviation_sweep_mm = [[0.0, 0.0, 0.0], [20.0, 4.0, -12.0]]
+mass_sweep = [0.0, 0.1, 0.25]
+[model.path]
+duration = 1.0
+"#;
+
+#[test]
+fn the_paper_scenario_has_the_papers_runs() {
+    let s = Scenario::paper();
+    let cases = s.cases();
+    assert_eq!(
+        cases.len(),
+        6 + 7,
+        "Δ0…Δ5 at u = 0, and Δ4 at the seven other masses"
+    );
+    assert_eq!(s.controller_kinds().unwrap().len(), 3);
+    assert_eq!(
+        s.model,
+        quadleg::Config::default(),
+        "the shipped file overrides nothing"
+    );
+}
+
+#[test]
+fn study_smoke_test_writes_every_file() {
+    let dir = temp_dir("smoke");
+    let scenario = dir.join("small.toml");
+    fs::write(&scenario, SMALL).unwrap();
+    let out = dir.join("results");
+    let o = quadleg(&[
+        "study",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+        "--scenario",
+        scenario.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+
+    let summary: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let runs = summary["runs"].as_array().unwrap();
+    assert_eq!(
+        runs.len(),
+        3 * 4,
+        "(2 deviations + 2 more masses) × 3 controllers"
+    );
+    for run in runs {
+        for key in ["rmse", "overshoot", "peak_torque", "deviation_mm"] {
+            assert_eq!(run[key].as_array().unwrap().len(), 3, "{key}");
+        }
+        assert!(run["rmse_norm"].as_f64().unwrap() > 0.0);
+        assert!(run["energy"].as_f64().unwrap() > 0.0);
+        assert!(["SMC", "TJ", "ATJ"].contains(&run["controller"].as_str().unwrap()));
+        let csv = fs::read_to_string(out.join(run["csv"].as_str().unwrap())).unwrap();
+        assert_eq!(csv.lines().count(), 1 + 1001, "header and t = 0 … 1 s");
+        assert!(csv.starts_with("t,q1,q2,q3,"));
+    }
+    let claims = summary["claims"].as_array().unwrap();
+    assert_eq!(
+        claims
+            .iter()
+            .map(|c| c["id"].as_u64().unwrap())
+            .collect::<Vec<_>>(),
+        [1, 2, 3, 4, 5]
+    );
+    for c in claims {
+        assert!(c["holds"].is_boolean(), "claim {} evaluated", c["id"]);
+        assert!(c["evidence"].is_object() && c["text"].is_string());
+    }
+    let report = fs::read_to_string(out.join("report.md")).unwrap();
+    for stem in [
+        "fig6a_path_xz",
+        "fig6b_time_histories",
+        "fig7_rmse_energy",
+        "fig8_rmse_vs_deviation",
+        "fig9_rmse_vs_mass",
+        "torques",
+        "atj_gains",
+    ] {
+        assert!(
+            report.contains(&format!("figures/{stem}.png")),
+            "{stem} embedded"
+        );
+        for ext in ["svg", "png"] {
+            let len = fs::metadata(out.join(format!("figures/{stem}.{ext}")))
+                .unwrap()
+                .len();
+            assert!(len > 1000, "{stem}.{ext} has {len} bytes");
+        }
+    }
+    assert!(report.contains("**holds**") || report.contains("**does not hold**"));
+    // The PNG really is a PNG.
+    assert_eq!(
+        &fs::read(out.join("figures/fig7_rmse_energy.png")).unwrap()[..4],
+        b"\x89PNG"
+    );
+
+    // Running again replaces the earlier study and leaves no staging directory.
+    let o = quadleg(&[
+        "study",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+        "--scenario",
+        scenario.to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    let leftovers: Vec<_> = fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .filter(|n| n.to_string_lossy().starts_with('.'))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn study_results_agree_with_a_single_run() {
+    let scenario = Scenario::from_toml(SMALL, "small").unwrap();
+    let study = run_study(&scenario, false).unwrap();
+    let case = scenario.cases()[1];
+    let single =
+        quadleg::study::run_case(&scenario, quadleg::ControllerKind::ATJ, &case, false).unwrap();
+    let same = study
+        .runs
+        .iter()
+        .find(|r| {
+            r.record.controller == quadleg::ControllerKind::ATJ
+                && r.record.deviation_mm == case.deviation_mm
+                && r.record.mass_uncertainty == 0.0
+        })
+        .unwrap();
+    assert_eq!(
+        same.record, single.record,
+        "parallel and serial runs agree bit for bit"
+    );
+    assert_eq!(output::expected_files(&study).len(), 2 + 12 + 14);
+}
+
+/// Runs the CLI on a scenario text and returns its stderr, checking it failed cleanly.
+fn fails_with(name: &str, scenario: &str) -> String {
+    let dir = temp_dir(name);
+    let file = dir.join("bad.toml");
+    fs::write(&file, scenario).unwrap();
+    let out = dir.join("results");
+    let o = quadleg(&[
+        "study",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+        "--scenario",
+        file.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert!(!o.status.success(), "{name} must fail");
+    assert!(stderr.starts_with("quadleg: error: "), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(!out.exists(), "{name} left output behind");
+    let entries: Vec<_> = fs::read_dir(&dir).unwrap().collect();
+    assert_eq!(entries.len(), 1, "only the scenario file remains");
+    fs::remove_dir_all(&dir).unwrap();
+    stderr
+}
+
+fn with_model(extra: &str) -> String {
+    format!("{SMALL}{extra}")
+}
+
+#[test]
+fn bad_scenarios_fail_with_a_clear_error_and_no_output() {
+    let e = fails_with("unreachable", &with_model("step_length = 2.5\n"));
+    assert!(
+        e.contains("desired path at t =") && e.contains("out of the leg's reach"),
+        "{e}"
+    );
+
+    let e = fails_with(
+        "unreachable-start",
+        &SMALL.replace("[20.0, 4.0, -12.0]]", "[2000.0, 4.0, -12.0]]"),
+    );
+    assert!(
+        e.contains("initial foot position") && e.contains("out of the leg's reach"),
+        "{e}"
+    );
+
+    let e = fails_with(
+        "period",
+        &with_model("[model]\ncontrol_period = 0.0\n")
+            .replace("[model.path]\nduration = 1.0\n", ""),
+    );
+    assert!(
+        e.contains("`control_period` = 0") && e.contains("greater than zero"),
+        "{e}"
+    );
+
+    let e = fails_with(
+        "negative-period",
+        &format!("{SMALL}[model.tj]\nkp = [700.0, -1.0, 700.0]\n"),
+    );
+    assert!(
+        e.contains("tj.kp[2]") && e.contains("must not be negative"),
+        "{e}"
+    );
+
+    let e = fails_with("substeps", &format!("{SMALL}[model.plant]\nsubsteps = 0\n"));
+    assert!(
+        e.contains("plant.substeps") && e.contains("at least 1"),
+        "{e}"
+    );
+
+    let e = fails_with("nan", &format!("{SMALL}[model.atj]\nzeta = nan\n"));
+    assert!(e.contains("atj.zeta") && e.contains("finite"), "{e}");
+
+    let e = fails_with("nan-sweep", &SMALL.replace("0.25]", "nan]"));
+    assert!(e.contains("mass_sweep") && e.contains("NaN"), "{e}");
+
+    let e = fails_with(
+        "unknown-key",
+        &format!("{SMALL}[model.smc]\nlamda = [1.0, 1.0, 1.0]\n"),
+    );
+    assert!(
+        e.contains("unknown field `lamda`") && e.contains("bad.toml"),
+        "{e}"
+    );
+
+    let e = fails_with("unknown-top-key", &format!("speed = 3\n{SMALL}"));
+    assert!(e.contains("unknown field `speed`"), "{e}");
+
+    let e = fails_with("unknown-controller", &SMALL.replace("\"ATJ\"]", "\"PID\"]"));
+    assert!(e.contains("unknown controller `PID`"), "{e}");
+
+    let e = fails_with("garbled", "controllers = [\"SMC\"\n");
+    assert!(e.contains("bad.toml"), "{e}");
+}
+
+#[test]
+fn a_missing_scenario_file_is_named() {
+    let o = quadleg(&[
+        "study",
+        "--scenario",
+        "/nonexistent/scenario.toml",
+        "--out",
+        "/nonexistent/out",
+    ]);
+    assert!(!o.status.success());
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("cannot read scenario /nonexistent/scenario.toml"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_foreign_directory_is_never_replaced() {
+    let dir = temp_dir("foreign");
+    let keep = dir.join("precious.txt");
+    fs::write(&keep, "mine").unwrap();
+    let scenario = dir.join("small.toml");
+    fs::write(&scenario, SMALL).unwrap();
+    let o = quadleg(&[
+        "study",
+        "--quiet",
+        "--out",
+        dir.to_str().unwrap(),
+        "--scenario",
+        scenario.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("does not hold a previous study"));
+    assert_eq!(fs::read_to_string(&keep).unwrap(), "mine");
+    assert!(!Path::new(&dir.join("summary.json")).exists());
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn defaults_prints_a_scenario_that_parses_back() {
+    let o = quadleg(&["defaults"]);
+    assert!(o.status.success());
+    let text = String::from_utf8(o.stdout).unwrap();
+    let back = Scenario::from_toml(&text, "defaults").unwrap();
+    assert_eq!(back, Scenario::paper());
+    assert!(text.contains("omega_n = 100.0") && text.contains("boundary_layer = 0.05"));
+}
