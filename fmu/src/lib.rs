@@ -1,11 +1,13 @@
-//! quadleg's controllers, path, metrics and study, and (later) the FMU around them.
+//! quadleg's controllers, path, metrics and study, and the FMI 2.0 FMU around them.
 //!
 //! Everything follows `MODEL.md`. The leg itself lives in the `quadleg-plant` crate.
 
 pub mod config;
 pub mod control;
 mod error;
+pub mod fmi2;
 pub mod metrics;
+pub mod model;
 pub mod path;
 pub mod sim;
 

@@ -2,6 +2,8 @@
 //! packages the FMU.
 
 use std::env;
+use std::fs;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
@@ -77,6 +79,60 @@ fn test() -> Result {
     Ok(())
 }
 
+/// The FMU's name: modelIdentifier, binary name and archive name.
+const MODEL_IDENTIFIER: &str = "QuadLegController";
+
+/// Builds the cdylib and the generator, regenerates `modelDescription/`, and zips
+/// `target/fmu/QuadLegController.fmu`.
 fn fmu() -> Result<PathBuf> {
-    Err("the FMU is not built yet".into())
+    let root = root();
+    run(cargo().args([
+        "build",
+        "--release",
+        "--package",
+        "quadleg-fmu",
+        "--lib",
+        "--bin",
+        "quadleg",
+    ]))?;
+    let target = env::var_os("CARGO_TARGET_DIR").map_or_else(|| root.join("target"), PathBuf::from);
+    let release = target.join("release");
+    let staging = target.join("fmu").join("staging");
+    let _ = fs::remove_dir_all(&staging);
+    run(Command::new(release.join("quadleg"))
+        .args(["fmu-files", "--out"])
+        .arg(&staging))?;
+
+    // The shipped model description is generated; keep the tracked copy current.
+    let generated =
+        fs::read_to_string(staging.join("modelDescription.xml")).map_err(|e| e.to_string())?;
+    let shipped = root.join("modelDescription").join("modelDescription.xml");
+    if fs::read_to_string(&shipped).ok().as_deref() != Some(generated.as_str()) {
+        fs::create_dir_all(shipped.parent().expect("has a parent")).map_err(|e| e.to_string())?;
+        fs::write(&shipped, &generated).map_err(|e| e.to_string())?;
+        eprintln!("xtask: regenerated {} (commit it)", shipped.display());
+    }
+
+    let so = fs::read(release.join("libquadleg.so"))
+        .map_err(|e| format!("the FMU library was not built: {e}"))?;
+    let out = target.join("fmu").join(format!("{MODEL_IDENTIFIER}.fmu"));
+    let partial = out.with_extension("fmu.partial");
+    let file = fs::File::create(&partial).map_err(|e| format!("{}: {e}", partial.display()))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let options = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated);
+    let docs = fs::read(staging.join("documentation/index.html")).map_err(|e| e.to_string())?;
+    let entries: [(String, &[u8]); 3] = [
+        ("modelDescription.xml".into(), generated.as_bytes()),
+        (format!("binaries/linux64/{MODEL_IDENTIFIER}.so"), &so),
+        ("documentation/index.html".into(), &docs),
+    ];
+    for (name, bytes) in entries {
+        zip.start_file(name.as_str(), options)
+            .map_err(|e| e.to_string())?;
+        zip.write_all(bytes).map_err(|e| e.to_string())?;
+    }
+    zip.finish().map_err(|e| e.to_string())?;
+    fs::rename(&partial, &out).map_err(|e| e.to_string())?;
+    Ok(out)
 }

@@ -34,6 +34,11 @@ enum Command {
     },
     /// Print the default scenario, with every model parameter, as TOML.
     Defaults,
+    /// Write the FMU's modelDescription.xml and documentation/index.html into DIR.
+    FmuFiles {
+        #[arg(long)]
+        out: PathBuf,
+    },
 }
 
 fn main() -> ExitCode {
@@ -79,6 +84,23 @@ fn run(cli: Cli) -> Result<(), quadleg::Error> {
                 }
                 eprintln!("  report: {}", out.join("report.md").display());
             }
+            Ok(())
+        }
+        Command::FmuFiles { out } => {
+            let io = |e: std::io::Error| {
+                quadleg::Error::Config(format!("cannot write to {}: {e}", out.display()))
+            };
+            std::fs::create_dir_all(out.join("documentation")).map_err(io)?;
+            std::fs::write(
+                out.join("modelDescription.xml"),
+                quadleg::model::model_description(),
+            )
+            .map_err(io)?;
+            std::fs::write(
+                out.join("documentation/index.html"),
+                quadleg::model::docs::index_html(),
+            )
+            .map_err(io)?;
             Ok(())
         }
         Command::Defaults => {

@@ -1,0 +1,62 @@
+//! The FMI 2.0 C types (fmi2TypesPlatform.h, fmi2FunctionTypes.h), as Rust sees them.
+
+use std::ffi::{c_char, c_int, c_uint, c_void};
+
+pub type Component = *mut c_void;
+pub type ComponentEnvironment = *mut c_void;
+pub type FmuState = *mut c_void;
+pub type ValueReference = c_uint;
+pub type Real = f64;
+pub type Integer = c_int;
+pub type Boolean = c_int;
+pub type Char = c_char;
+pub type FmiString = *const c_char;
+pub type Byte = c_char;
+
+pub const TRUE: Boolean = 1;
+pub const FALSE: Boolean = 0;
+
+/// fmi2Status. `#[repr(C)]` enums are `int`-sized on every platform FMI targets.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Status {
+    Ok = 0,
+    Warning = 1,
+    Discard = 2,
+    Error = 3,
+    Fatal = 4,
+    Pending = 5,
+}
+
+/// fmi2Type.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FmuType {
+    ModelExchange = 0,
+    CoSimulation = 1,
+}
+
+/// fmi2StatusKind, passed as a plain int so that an out-of-range value is no UB.
+pub type StatusKind = c_int;
+pub const DO_STEP_STATUS: StatusKind = 0;
+pub const PENDING_STATUS: StatusKind = 1;
+pub const LAST_SUCCESSFUL_TIME: StatusKind = 2;
+pub const TERMINATED: StatusKind = 3;
+
+/// fmi2CallbackLogger: variadic in C; the FMU never passes variadic arguments.
+pub type Logger =
+    unsafe extern "C" fn(ComponentEnvironment, FmiString, Status, FmiString, FmiString, ...);
+pub type AllocateMemory = unsafe extern "C" fn(usize, usize) -> *mut c_void;
+pub type FreeMemory = unsafe extern "C" fn(*mut c_void);
+pub type StepFinished = unsafe extern "C" fn(ComponentEnvironment, Status);
+
+/// fmi2CallbackFunctions. Every pointer may be NULL when a careless host passes it so.
+#[repr(C)]
+#[derive(Clone, Copy)]
+pub struct CallbackFunctions {
+    pub logger: Option<Logger>,
+    pub allocate_memory: Option<AllocateMemory>,
+    pub free_memory: Option<FreeMemory>,
+    pub step_finished: Option<StepFinished>,
+    pub component_environment: ComponentEnvironment,
+}

@@ -1,0 +1,371 @@
+//! The leg controller seen as an FMI model: its variables, its step and its state.
+//!
+//! This is the only place that joins the generic [`crate::fmi2`] layer to the
+//! controllers. In embedded mode it drives the same [`ClosedLoop`] as the study, so
+//! the FMU reproduces the study's numbers bit for bit.
+
+pub mod docs;
+pub mod variables;
+
+use quadleg_plant::kinematics::fk;
+use quadleg_plant::{Leg, State};
+use serde::{Deserialize, Serialize};
+
+use crate::config::Config;
+use crate::control::{AnyController, Command, Controller, ControllerKind};
+use crate::fmi2::description::{ModelInfo, Variable};
+use crate::fmi2::{Model, ModelResult};
+use crate::metrics::{Metrics, Summary};
+use crate::path::Path;
+use crate::sim::{ClosedLoop, Sample};
+use variables::{Binding, Domain, Input, entry};
+
+/// Where the leg's plant runs (the `plant` enumeration).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum PlantMode {
+    Embedded = 1,
+    External = 2,
+}
+
+/// What the outputs show at the current communication point.
+pub struct View {
+    pub sample: Sample,
+    pub summary: Summary,
+}
+
+/// The pure controller of plant = external: inputs in, torque out.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct External {
+    leg: Leg,
+    path: Path,
+    period: f64,
+    controller: AnyController,
+    metrics: Metrics,
+    /// Ticks taken so far.
+    k: u64,
+    /// The last tick: the measurement it used and the torque it produced.
+    sample: Sample,
+}
+
+impl External {
+    fn new(config: &Config, kind: ControllerKind) -> Self {
+        Self {
+            leg: config.leg,
+            path: Path::new(&config.path),
+            period: config.control_period,
+            controller: AnyController::new(kind, config),
+            metrics: Metrics::default(),
+            k: 0,
+            sample: Sample::default(),
+        }
+    }
+
+    /// One control tick on the measurement `m`, taken at t_k = k·T.
+    fn tick(&mut self, m: &State) -> ModelResult {
+        let t = self.k as f64 * self.period;
+        for (name, v) in [("q_meas", m.q), ("qd_meas", m.qd)] {
+            if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+                return Err(format!(
+                    "input {name}[{}] = {} is not finite at t = {t} s",
+                    i + 1,
+                    v[i]
+                ));
+            }
+        }
+        let p = fk(&self.leg, &m.q);
+        let p_d = self.path.eval(t).p;
+        let e = p_d - p;
+        self.metrics.observe(t, &e, &m.q);
+        let Command { tau, kp, kd } = self
+            .controller
+            .step(t, &m.q, &m.qd)
+            .map_err(|e| e.to_string())?;
+        self.metrics.apply(&tau);
+        self.sample = Sample {
+            k: self.k,
+            t,
+            q: m.q,
+            qd: m.qd,
+            p,
+            p_d,
+            e,
+            tau,
+            kp,
+            kd,
+        };
+        self.k += 1;
+        Ok(())
+    }
+}
+
+/// A run, built when initialization ends.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub enum Run {
+    Embedded { sim: Box<ClosedLoop>, last: Command },
+    External(Box<External>),
+}
+
+/// The FMU's model: parameters, inputs and, once initialized, the run.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct LegController {
+    pub config: Config,
+    pub controller: ControllerKind,
+    pub plant: PlantMode,
+    pub inputs: State,
+    pub run: Option<Run>,
+    /// Built on demand to answer output reads during initialization mode.
+    #[serde(skip)]
+    provisional: Option<Run>,
+}
+
+impl LegController {
+    fn build(&self) -> ModelResult<Run> {
+        let config = &self.config;
+        config.validate().map_err(|e| e.to_string())?;
+        match self.plant {
+            PlantMode::Embedded => {
+                let sim = ClosedLoop::new(config, self.controller).map_err(|e| e.to_string())?;
+                Ok(Run::Embedded {
+                    sim: Box::new(sim),
+                    last: Command::default(),
+                })
+            }
+            PlantMode::External => {
+                crate::sim::check_path_reachable(config).map_err(|e| e.to_string())?;
+                Ok(Run::External(Box::new(External::new(
+                    config,
+                    self.controller,
+                ))))
+            }
+        }
+    }
+
+    /// The outputs' values now; during initialization, of a provisional run.
+    fn view(&mut self) -> ModelResult<View> {
+        if self.run.is_none() && self.provisional.is_none() {
+            self.provisional = Some(self.build()?);
+        }
+        let inputs = self.inputs;
+        let run = self
+            .run
+            .as_ref()
+            .or(self.provisional.as_ref())
+            .expect("built above");
+        Ok(match run {
+            Run::Embedded { sim, last } => View {
+                sample: Sample {
+                    tau: last.tau,
+                    kp: last.kp,
+                    kd: last.kd,
+                    ..sim.sample
+                },
+                summary: sim.metrics.summary(),
+            },
+            Run::External(ext) if ext.k == 0 => {
+                // Nothing computed yet: show the inputs as they are.
+                let p = fk(&ext.leg, &inputs.q);
+                let p_d = ext.path.eval(0.0).p;
+                View {
+                    sample: Sample {
+                        q: inputs.q,
+                        qd: inputs.qd,
+                        p,
+                        p_d,
+                        e: p_d - p,
+                        ..Sample::default()
+                    },
+                    summary: ext.metrics.summary(),
+                }
+            }
+            Run::External(ext) => View {
+                sample: ext.sample,
+                summary: ext.metrics.summary(),
+            },
+        })
+    }
+
+    /// Any parameter change invalidates the provisional run.
+    fn changed(&mut self) {
+        self.provisional = None;
+    }
+
+    fn check_domain(var: &Variable, domain: Domain, value: f64) -> ModelResult {
+        let ok = match domain {
+            Domain::Any | Domain::NonNegative => true, // the layer checked min = 0
+            Domain::Positive => value > 0.0,
+            Domain::AboveMinusOne => value > -1.0,
+        };
+        if ok {
+            Ok(())
+        } else {
+            Err(format!(
+                "{value} is out of range: `{}` must be {}",
+                var.name,
+                match domain {
+                    Domain::Positive => "greater than zero",
+                    _ => "greater than -1",
+                }
+            ))
+        }
+    }
+}
+
+impl Model for LegController {
+    fn info() -> &'static ModelInfo {
+        variables::info()
+    }
+
+    fn new() -> Self {
+        Self {
+            config: Config::default(),
+            controller: ControllerKind::ATJ,
+            plant: PlantMode::Embedded,
+            inputs: State::default(),
+            run: None,
+            provisional: None,
+        }
+    }
+
+    fn setup_experiment(&mut self, _start_time: f64, _stop_time: Option<f64>) -> ModelResult {
+        // The path's t = 0 is the experiment's start time: the model counts ticks.
+        Ok(())
+    }
+
+    fn exit_initialization(&mut self) -> ModelResult {
+        self.run = Some(match self.provisional.take() {
+            Some(run) => run,
+            None => self.build()?,
+        });
+        Ok(())
+    }
+
+    fn do_step(&mut self, _time: f64, step: f64) -> ModelResult {
+        let period = self.config.control_period;
+        let ratio = step / period;
+        let ticks = ratio.round();
+        if ticks < 1.0 || (ratio - ticks).abs() > 1e-6 * ratio.max(1.0) {
+            return Err(format!(
+                "communicationStepSize = {step} s is not a whole multiple of control_period = {period} s"
+            ));
+        }
+        let inputs = self.inputs;
+        match self.run.as_mut().ok_or("the FMU is not initialized")? {
+            Run::Embedded { sim, last } => {
+                for _ in 0..ticks as u64 {
+                    let done = sim.tick().map_err(|e| e.to_string())?;
+                    *last = Command {
+                        tau: done.tau,
+                        kp: done.kp,
+                        kd: done.kd,
+                    };
+                }
+            }
+            Run::External(ext) => {
+                for _ in 0..ticks as u64 {
+                    ext.tick(&inputs)?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn get_real(&mut self, var: &Variable) -> ModelResult<f64> {
+        Ok(match entry(var).binding {
+            Binding::Param(get) => *get(&mut self.config),
+            Binding::ParamVec(get, i) => get(&mut self.config)[i],
+            Binding::LinkParam(get, i) => *get(&mut self.config.leg.links[i]),
+            Binding::Input(Input::Q, i) => self.inputs.q[i],
+            Binding::Input(Input::Qd, i) => self.inputs.qd[i],
+            Binding::Output(get) => get(&self.view()?),
+            Binding::OutputVec(get, i) => get(&self.view()?)[i],
+            Binding::Substeps | Binding::Controller | Binding::Plant => unreachable!("not Real"),
+        })
+    }
+
+    fn set_real(&mut self, var: &Variable, value: f64) -> ModelResult {
+        let e = entry(var);
+        Self::check_domain(var, e.domain, value)?;
+        match e.binding {
+            Binding::Param(get) => *get(&mut self.config) = value,
+            Binding::ParamVec(get, i) => get(&mut self.config)[i] = value,
+            Binding::LinkParam(get, i) => *get(&mut self.config.leg.links[i]) = value,
+            Binding::Input(Input::Q, i) => self.inputs.q[i] = value,
+            Binding::Input(Input::Qd, i) => self.inputs.qd[i] = value,
+            _ => unreachable!("the layer only sets settable Reals"),
+        }
+        self.changed();
+        Ok(())
+    }
+
+    fn get_integer(&mut self, var: &Variable) -> ModelResult<i32> {
+        Ok(match entry(var).binding {
+            Binding::Substeps => self.config.plant.substeps as i32,
+            Binding::Controller => match self.controller {
+                ControllerKind::SMC => 1,
+                ControllerKind::TJ => 2,
+                ControllerKind::ATJ => 3,
+            },
+            Binding::Plant => self.plant as i32,
+            _ => unreachable!("not Integer"),
+        })
+    }
+
+    fn set_integer(&mut self, var: &Variable, value: i32) -> ModelResult {
+        match entry(var).binding {
+            Binding::Substeps => {
+                self.config.plant.substeps = u32::try_from(value)
+                    .ok()
+                    .filter(|n| *n >= 1)
+                    .ok_or_else(|| {
+                        format!("{value} is out of range: plant_substeps must be at least 1")
+                    })?;
+            }
+            Binding::Controller => {
+                self.controller = match value {
+                    1 => ControllerKind::SMC,
+                    2 => ControllerKind::TJ,
+                    3 => ControllerKind::ATJ,
+                    _ => {
+                        return Err(format!(
+                            "{value} is not a controller: SMC = 1, TJ = 2, ATJ = 3"
+                        ));
+                    }
+                }
+            }
+            Binding::Plant => {
+                self.plant = match value {
+                    1 => PlantMode::Embedded,
+                    2 => PlantMode::External,
+                    _ => {
+                        return Err(format!(
+                            "{value} is not a plant mode: embedded = 1, external = 2"
+                        ));
+                    }
+                }
+            }
+            _ => unreachable!("not Integer"),
+        }
+        self.changed();
+        Ok(())
+    }
+
+    fn get_boolean(&mut self, _var: &Variable) -> ModelResult<bool> {
+        unreachable!("the FMU has no Boolean variables")
+    }
+    fn set_boolean(&mut self, _var: &Variable, _value: bool) -> ModelResult {
+        unreachable!("the FMU has no Boolean variables")
+    }
+    fn get_string(&mut self, _var: &Variable) -> ModelResult<String> {
+        unreachable!("the FMU has no String variables")
+    }
+    fn set_string(&mut self, _var: &Variable, _value: &str) -> ModelResult {
+        unreachable!("the FMU has no String variables")
+    }
+}
+
+crate::export_fmi2!(LegController);
+
+/// `modelDescription.xml` for the FMU.
+pub fn model_description() -> String {
+    variables::info().xml()
+}
