@@ -13,12 +13,14 @@ const USAGE: &str = "usage: cargo xtask <command>
 
 commands:
   test    format check, clippy, every Rust test, then the Python tests
-  fmu     build and package target/fmu/QuadLegController.fmu";
+  fmu     build and package target/fmu/QuadLegController.fmu
+  bench   every criterion benchmark, then fmpy's full-run benchmark";
 
 fn main() -> ExitCode {
     let args: Vec<String> = env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         Some("test") => test(),
+        Some("bench") => bench(),
         Some("fmu") => fmu().map(|path| println!("xtask: wrote {}", path.display())),
         Some("-h" | "--help") => {
             println!("{USAGE}");
@@ -76,7 +78,63 @@ fn test() -> Result {
         "warnings",
     ]))?;
     run(cargo().args(["test", "--workspace", "--release"]))?;
-    Ok(())
+    let fmu = fmu()?;
+    let python = venv()?;
+    let target = fmu
+        .parent()
+        .and_then(Path::parent)
+        .expect("target/fmu/X.fmu")
+        .to_path_buf();
+    run(Command::new(python)
+        .args([
+            "-m",
+            "pytest",
+            "tests/python",
+            "-q",
+            "-p",
+            "no:cacheprovider",
+        ])
+        .current_dir(root())
+        .env("QUADLEG_FMU", &fmu)
+        .env("QUADLEG_BIN", target.join("release").join("quadleg")))
+}
+
+fn bench() -> Result {
+    run(cargo().args(["bench", "--workspace"]))?;
+    let fmu = fmu()?;
+    run(Command::new(venv()?)
+        .arg("tests/python/bench_fmpy.py")
+        .arg(&fmu)
+        .current_dir(root()))
+}
+
+/// The test virtual environment `.venv/`, created and filled from
+/// `tests/python/requirements.txt` when missing or when the requirements changed.
+fn venv() -> Result<PathBuf> {
+    let root = root();
+    let venv = root.join(".venv");
+    let python = venv.join("bin").join("python");
+    let requirements = root.join("tests/python/requirements.txt");
+    let wanted = fs::read_to_string(&requirements)
+        .map_err(|e| format!("{}: {e}", requirements.display()))?;
+    let stamp = venv.join("quadleg-requirements.txt");
+    if python.is_file() && fs::read_to_string(&stamp).ok().as_deref() == Some(wanted.as_str()) {
+        return Ok(python);
+    }
+    let system = env::var_os("QUADLEG_PYTHON").unwrap_or_else(|| "python3".into());
+    run(Command::new(system).args(["-m", "venv"]).arg(&venv))?;
+    run(Command::new(&python)
+        .args([
+            "-m",
+            "pip",
+            "install",
+            "--quiet",
+            "--disable-pip-version-check",
+            "-r",
+        ])
+        .arg(&requirements))?;
+    fs::write(&stamp, wanted).map_err(|e| e.to_string())?;
+    Ok(python)
 }
 
 /// The FMU's name: modelIdentifier, binary name and archive name.

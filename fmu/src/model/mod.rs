@@ -28,6 +28,7 @@ pub enum PlantMode {
 }
 
 /// What the outputs show at the current communication point.
+#[derive(Clone, Copy, Debug)]
 pub struct View {
     pub sample: Sample,
     pub summary: Summary,
@@ -116,6 +117,9 @@ pub struct LegController {
     /// Built on demand to answer output reads during initialization mode.
     #[serde(skip)]
     provisional: Option<Run>,
+    /// The outputs since the last step or set, so that reading all of them costs one view.
+    #[serde(skip)]
+    view: Option<View>,
 }
 
 impl LegController {
@@ -142,6 +146,15 @@ impl LegController {
 
     /// The outputs' values now; during initialization, of a provisional run.
     fn view(&mut self) -> ModelResult<View> {
+        if let Some(view) = self.view {
+            return Ok(view);
+        }
+        let view = self.compute_view()?;
+        self.view = Some(view);
+        Ok(view)
+    }
+
+    fn compute_view(&mut self) -> ModelResult<View> {
         if self.run.is_none() && self.provisional.is_none() {
             self.provisional = Some(self.build()?);
         }
@@ -184,9 +197,10 @@ impl LegController {
         })
     }
 
-    /// Any parameter change invalidates the provisional run.
+    /// Any parameter or input change invalidates the provisional run and the view.
     fn changed(&mut self) {
         self.provisional = None;
+        self.view = None;
     }
 
     fn check_domain(var: &Variable, domain: Domain, value: f64) -> ModelResult {
@@ -223,6 +237,7 @@ impl Model for LegController {
             inputs: State::default(),
             run: None,
             provisional: None,
+            view: None,
         }
     }
 
@@ -232,6 +247,7 @@ impl Model for LegController {
     }
 
     fn exit_initialization(&mut self) -> ModelResult {
+        self.view = None;
         self.run = Some(match self.provisional.take() {
             Some(run) => run,
             None => self.build()?,
@@ -249,6 +265,7 @@ impl Model for LegController {
             ));
         }
         let inputs = self.inputs;
+        self.view = None;
         match self.run.as_mut().ok_or("the FMU is not initialized")? {
             Run::Embedded { sim, last } => {
                 for _ in 0..ticks as u64 {

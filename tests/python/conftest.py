@@ -1,0 +1,142 @@
+"""Shared fixtures: the packaged FMU, its variables, the study's numbers, and an
+fmpy slave whose log messages the tests can read."""
+
+import json
+import os
+import shutil
+import subprocess
+import tempfile
+from ctypes import byref
+from pathlib import Path
+
+import pytest
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import (
+    FMU2Slave,
+    fmi2CallbackAllocateMemoryTYPE,
+    fmi2CallbackFreeMemoryTYPE,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+)
+from fmpy import calloc, free
+from fmpy.logging import addLoggerProxy
+
+ROOT = Path(__file__).resolve().parents[2]
+FMU = Path(os.environ.get("QUADLEG_FMU", ROOT / "target/fmu/QuadLegController.fmu"))
+QUADLEG = Path(os.environ.get("QUADLEG_BIN", ROOT / "target/release/quadleg"))
+CODES = {"SMC": 1, "TJ": 2, "ATJ": 3}
+NOMINAL_MM = [20.0, 4.0, -12.0]
+
+
+@pytest.fixture(scope="session")
+def fmu_path():
+    assert FMU.is_file(), f"{FMU} is missing: run `cargo xtask fmu` first"
+    return str(FMU)
+
+
+@pytest.fixture(scope="session")
+def md(fmu_path):
+    return read_model_description(fmu_path)
+
+
+@pytest.fixture(scope="session")
+def vr(md):
+    """Variable name -> value reference."""
+    return {v.name: v.valueReference for v in md.modelVariables}
+
+
+@pytest.fixture(scope="session")
+def unzipped(fmu_path):
+    d = extract(fmu_path)
+    yield d
+    shutil.rmtree(d, ignore_errors=True)
+
+
+@pytest.fixture(scope="session")
+def study():
+    """The study's summary.json for the paper scenario, run fresh by the CLI."""
+    out = Path(tempfile.mkdtemp(prefix="quadleg-pytest-study-")) / "results"
+    subprocess.run([str(QUADLEG), "study", "--quiet", "--out", str(out)], check=True)
+    summary = json.loads((out / "summary.json").read_text())
+    shutil.rmtree(out.parent, ignore_errors=True)
+    return summary
+
+
+def study_run(summary, controller, deviation_mm=NOMINAL_MM, mass=0.0):
+    runs = [
+        r
+        for r in summary["runs"]
+        if r["controller"] == controller and r["deviation_mm"] == deviation_mm and abs(r["mass_uncertainty"] - mass) < 1e-12
+    ]
+    assert len(runs) == 1, (controller, deviation_mm, mass)
+    return runs[0]
+
+
+class Slave:
+    """An FMU2Slave with a logger that records (status, category, message)."""
+
+    def __init__(self, md, unzipped, name="leg", guid=None):
+        self.messages = []
+
+        def logger(env, instance, status, category, message):
+            self.messages.append((status, category.decode(), message.decode()))
+
+        cb = fmi2CallbackFunctions()
+        cb.logger = fmi2CallbackLoggerTYPE(logger)
+        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        # fmpy's proxy formats messages with vsnprintf, as FMI Library does.
+        addLoggerProxy(byref(cb))
+        self.callbacks = cb
+        self.fmu = FMU2Slave(
+            guid=guid or md.guid,
+            unzipDirectory=unzipped,
+            modelIdentifier=md.coSimulation.modelIdentifier,
+            instanceName=name,
+        )
+        self.vr = {v.name: v.valueReference for v in md.modelVariables}
+
+    def instantiate(self, logging_on=False):
+        self.fmu.instantiate(callbacks=self.callbacks, loggingOn=logging_on)
+        return self
+
+    def start(self, stop_time=3.0, reals=None, ints=None):
+        self.instantiate()
+        self.fmu.setupExperiment(startTime=0.0, stopTime=stop_time)
+        self.fmu.enterInitializationMode()
+        if reals:
+            self.set_real(reals)
+        if ints:
+            self.fmu.setInteger([self.vr[k] for k in ints], list(ints.values()))
+        self.fmu.exitInitializationMode()
+        return self
+
+    def set_real(self, values):
+        self.fmu.setReal([self.vr[k] for k in values], list(values.values()))
+
+    def get(self, *names):
+        return self.fmu.getReal([self.vr[n] for n in names])
+
+    def last_error(self):
+        errors = [m for s, c, m in self.messages if s >= 3]
+        return errors[-1] if errors else ""
+
+    def close(self):
+        # FMU2Slave.freeInstance also unloads the library; keep it loaded for
+        # the other instances of the session.
+        self.fmu.fmi2FreeInstance(self.fmu.component)
+
+
+@pytest.fixture
+def slave(md, unzipped):
+    made = []
+
+    def make(name="leg", guid=None):
+        s = Slave(md, unzipped, name=name, guid=guid)
+        made.append(s)
+        return s
+
+    yield make
+    for s in made:
+        if getattr(s.fmu, "component", None):
+            s.close()

@@ -1,0 +1,58 @@
+"""The .fmu archive and its model description."""
+
+import zipfile
+from pathlib import Path
+
+from fmpy.validation import validate_fmu
+
+from conftest import ROOT
+
+
+def test_fmpy_validate_reports_no_problem(fmu_path):
+    assert validate_fmu(fmu_path) == []
+
+
+def test_archive_layout(fmu_path):
+    names = set(zipfile.ZipFile(fmu_path).namelist())
+    assert {"modelDescription.xml", "binaries/linux64/QuadLegController.so", "documentation/index.html"} <= names
+    assert not any(n.startswith("binaries/linux64/lib") for n in names)
+
+
+def test_shipped_model_description_is_the_generated_one(fmu_path):
+    packaged = zipfile.ZipFile(fmu_path).read("modelDescription.xml").decode()
+    shipped = (ROOT / "modelDescription/modelDescription.xml").read_text()
+    assert packaged == shipped, "run `cargo xtask fmu` and commit modelDescription/"
+
+
+def test_every_variable_has_a_description_and_reals_have_units(md):
+    assert md.coSimulation.modelIdentifier == "QuadLegController"
+    assert md.coSimulation.canHandleVariableCommunicationStepSize
+    assert md.coSimulation.canGetAndSetFMUstate and md.coSimulation.canSerializeFMUstate
+    for v in md.modelVariables:
+        assert v.description, v.name
+        if v.type == "Real":
+            assert v.unit, v.name
+    by_name = {v.name: v for v in md.modelVariables}
+    assert by_name["p[1]"].displayUnit == "mm" and by_name["q[2]"].displayUnit == "deg"
+    controller = by_name["controller"]
+    assert controller.type == "Enumeration" and controller.start == "3"
+    items = {i.name: i.value for i in controller.declaredType.items}
+    assert items == {"SMC": "1", "TJ": "2", "ATJ": "3"}
+    plant = {i.name: i.value for i in by_name["plant"].declaredType.items}
+    assert plant == {"embedded": "1", "external": "2"}
+
+
+def test_the_variables_of_the_issue_exist(vr):
+    names = ["controller", "plant", "mass_uncertainty", "control_period", "plant_substeps"]
+    for base in ["deviation", "gravity", "q_meas", "qd_meas", "tau", "q", "qd", "p", "p_d", "e", "rmse", "Kp", "Kd"]:
+        names += [f"{base}[{i}]" for i in (1, 2, 3)]
+    names += ["rmse_norm", "energy", "tj.Kp[1]", "atj.Gamma_PP[3]", "atj.omega_n", "smc.lambda[2]", "smc.Phi", "path.step_length"]
+    missing = [n for n in names if n not in vr]
+    assert not missing
+
+
+def test_documentation_covers_variables_and_simulink(unzipped, vr):
+    html = Path(unzipped, "documentation/index.html").read_text()
+    assert "Simulink" in html and "FMU Import" in html
+    for name in ["q_meas[1]", "tau[3]", "atj.Gamma_dI[2]", "rmse_norm"]:
+        assert f"<code>{name}</code>" in html, name
