@@ -167,6 +167,29 @@ fn figure(md: &mut String, stem: &str, caption: &str) {
     );
 }
 
+/// ATJ's gains at a few instants of the nominal run: the numbers behind its figure.
+fn gains_table(md: &mut String, study: &Study) {
+    let nominal = study.results.nominal(crate::control::ControllerKind::ATJ);
+    let Some(run) = nominal.and_then(|n| study.runs.iter().find(|r| r.record.csv == n.csv)) else {
+        return;
+    };
+    md.push_str("ATJ's adapted gains in the nominal run (each held over the period starting at t):\n\n| t (s) | K_p x / y / z (N/m) | K_d x / y / z (N·s/m) |\n|---|---|---|\n");
+    let period = study.scenario.model.control_period;
+    // The last sample, at t_f, has no torque and so no gains.
+    let last = run.samples.len().saturating_sub(2);
+    let instants = [0.0, 0.001, 0.1, 0.5, 1.0, 1.5, 2.0, 2.5]
+        .map(|t| ((t / period).round() as usize).min(last));
+    for k in instants.into_iter().chain([last]) {
+        let s = &run.samples[k];
+        let _ = writeln!(
+            md,
+            "| {:.3} | {:.2} / {:.2} / {:.2} | {:.3} / {:.3} / {:.3} |",
+            s.t, s.kp.x, s.kp.y, s.kp.z, s.kd.x, s.kd.y, s.kd.z
+        );
+    }
+    md.push('\n');
+}
+
 /// The Markdown report: claims first, then each figure with the numbers behind it.
 pub fn report(study: &Study) -> String {
     let r = &study.results;
@@ -229,6 +252,7 @@ pub fn report(study: &Study) -> String {
         "Fig. 7: RMSE per axis and control energy",
     );
     figure(&mut md, "torques", "Joint torques of the nominal run");
+    gains_table(&mut md, study);
     figure(
         &mut md,
         "atj_gains",
