@@ -105,7 +105,9 @@ fn bench(c: &mut Criterion) {
             timed(
                 iters,
                 || ClosedLoop::new(&config, ControllerKind::ATJ).unwrap(),
-                |s, _| drop(black_box(s.tick().unwrap())),
+                |s, _| {
+                    black_box(s.tick().unwrap());
+                },
                 drop,
             )
         })
