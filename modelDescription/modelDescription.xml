@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadLegController" guid="{61b38e68-92d9-5607-a4f6-e48d3b9d043e}" description="SMC, TJ and ATJ trajectory tracking for a 3-DOF quadruped leg (Shojaei, Rahmanei and Sadati), with an optional embedded RK4 plant" version="0.1.0" generationTool="quadleg 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuadLegController" guid="{3e8b4cb0-e6a5-5d72-a2d4-02b9a51661b4}" description="SMC, TJ and ATJ trajectory tracking for a 3-DOF quadruped leg (Shojaei, Rahmanei and Sadati), with an optional embedded RK4 plant" version="0.1.0" generationTool="quadleg 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="QuadLegController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1"><BaseUnit/><DisplayUnit name="%" factor="100.0"/></Unit>
@@ -480,6 +480,22 @@
     <!-- 110 -->
     <ScalarVariable name="Kd[3]" valueReference="110" causality="output" variability="continuous" initial="calculated" description="Derivative gain used for tau (ATJ adapts it; zero for SMC), z component">
       <Real unit="N.s/m"/>
+    </ScalarVariable>
+    <!-- 111 -->
+    <ScalarVariable name="leg" valueReference="111" causality="parameter" variability="fixed" initial="exact" description="The leg whose iceoryx2 services to use: quadleg/&lt;leg&gt;/plant/* and quadleg/&lt;leg&gt;/telemetry">
+      <String start="leg0"/>
+    </ScalarVariable>
+    <!-- 112 -->
+    <ScalarVariable name="telemetry" valueReference="112" causality="parameter" variability="fixed" initial="exact" description="Publish a telemetry sample every tick on quadleg/&lt;leg&gt;/telemetry (always on when plant = shm)">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- 113 -->
+    <ScalarVariable name="shm_timeout" valueReference="113" causality="parameter" variability="fixed" initial="exact" description="How long a step waits for the plant process before it fails (plant = shm)">
+      <Real unit="s" displayUnit="ms" min="0.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- 114 -->
+    <ScalarVariable name="shm_spin" valueReference="114" causality="parameter" variability="fixed" initial="exact" description="How long a step busy-spins for the plant&apos;s answer before it blocks (plant = shm)">
+      <Real unit="s" displayUnit="ms" min="0.0" start="0.0002"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

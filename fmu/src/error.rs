@@ -15,6 +15,9 @@ pub enum Error {
         t: f64,
         reason: String,
     },
+    /// The plant in another process failed or did not answer.
+    #[error("{0}")]
+    Plant(String),
     /// An input (measurement) that is NaN or infinite.
     #[error("non-finite measurement `{name}` = {value} at t = {t} s")]
     NonFiniteInput { name: String, value: f64, t: f64 },

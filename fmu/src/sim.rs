@@ -107,10 +107,22 @@ impl ClosedLoop {
     /// Returns the completed sample at t_k, now with its torque and gains.
     #[inline]
     pub fn tick(&mut self) -> Result<Sample, Error> {
+        self.tick_with(|plant, tau, period| {
+            plant.advance(tau, period).map(|_| ()).map_err(Error::from)
+        })
+    }
+
+    /// [`Self::tick`] with the plant advanced by `advance`, which must leave the new
+    /// joint state in `plant.state`: the embedded RK4, or a plant in another process.
+    #[inline]
+    pub fn tick_with(
+        &mut self,
+        advance: impl FnOnce(&mut Plant, &Vec3, f64) -> Result<(), Error>,
+    ) -> Result<Sample, Error> {
         let mut done = self.sample;
         let Command { tau, kp, kd } = self.controller.step(done.t, &done.q, &done.qd)?;
         self.metrics.apply(&tau);
-        self.plant.advance(&tau, self.period)?;
+        advance(&mut self.plant, &tau, self.period)?;
         (done.tau, done.kp, done.kd) = (tau, kp, kd);
         self.observe(done.k + 1);
         Ok(done)

@@ -71,15 +71,26 @@ impl Leg {
     }
 
     /// Rejects NaN, infinities and non-physical values, naming the culprit.
+    ///
+    /// Allocates only on failure: the plant process validates every reset.
     pub fn validate(&self) -> Result<(), Error> {
         for (i, link) in self.links.iter().enumerate() {
-            let n = i + 1;
-            require_positive(&format!("leg.links[{n}].mass"), link.mass)?;
-            require_positive(&format!("leg.links[{n}].length"), link.length)?;
-            require_positive(&format!("leg.links[{n}].com"), link.com)?;
-            require_positive(&format!("leg.links[{n}].inertia"), link.inertia)?;
+            for (field, value) in [
+                ("mass", link.mass),
+                ("length", link.length),
+                ("com", link.com),
+                ("inertia", link.inertia),
+            ] {
+                if !(value.is_finite() && value > 0.0) {
+                    return require_positive(&format!("leg.links[{}].{field}", i + 1), value);
+                }
+            }
         }
-        require_each("leg.gravity", &self.gravity, require_finite)
+        if self.gravity.iter().all(|g| g.is_finite()) {
+            Ok(())
+        } else {
+            require_each("leg.gravity", &self.gravity, require_finite)
+        }
     }
 
     /// Hip offset l1.

@@ -587,6 +587,7 @@ fn live_state<'a, M: Model>(state: FmuState) -> Result<&'a Snapshot<M>, String> 
 pub fn set_fmu_state<M: Model>(c: Component, state: FmuState) -> Status {
     guard::<M>(c, "fmi2SetFMUstate", masks::ANY, |_, core| {
         core.snap = live_state::<M>(state)?.clone();
+        core.snap.model.state_restored();
         Ok(Status::Ok)
     })
 }

@@ -28,6 +28,10 @@ pub trait Model: Clone + Serialize + DeserializeOwned + Send + 'static {
     /// Advances from `time` by `step`; `time` is the current communication point.
     fn do_step(&mut self, time: f64, step: f64) -> ModelResult;
 
+    /// Called after fmi2SetFMUstate replaced the model with a saved copy: state that
+    /// lives outside the process (a remote plant) must be brought back in line.
+    fn state_restored(&mut self) {}
+
     /// Values are read only for variables of the matching type; the layer checks.
     fn get_real(&mut self, var: &Variable) -> ModelResult<f64>;
     fn get_integer(&mut self, var: &Variable) -> ModelResult<i32>;

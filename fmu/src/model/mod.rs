@@ -5,10 +5,11 @@
 //! the FMU reproduces the study's numbers bit for bit.
 
 pub mod docs;
+pub mod links;
 pub mod variables;
 
 use quadleg_plant::kinematics::fk;
-use quadleg_plant::{Leg, State};
+use quadleg_plant::{Leg, State, Vec3};
 use serde::{Deserialize, Serialize};
 
 use crate::config::Config;
@@ -18,6 +19,7 @@ use crate::fmi2::{Model, ModelResult};
 use crate::metrics::{Metrics, Summary};
 use crate::path::Path;
 use crate::sim::{ClosedLoop, Sample};
+use links::{Links, ShmSettings};
 use variables::{Binding, Domain, Input, entry};
 
 /// Where the leg's plant runs (the `plant` enumeration).
@@ -25,6 +27,8 @@ use variables::{Binding, Domain, Input, entry};
 pub enum PlantMode {
     Embedded = 1,
     External = 2,
+    /// In a `quadleg-plant` process (or a hardware driver), over iceoryx2.
+    Shm = 3,
 }
 
 /// What the outputs show at the current communication point.
@@ -102,70 +106,19 @@ impl External {
 /// A run, built when initialization ends.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub enum Run {
-    Embedded { sim: Box<ClosedLoop>, last: Command },
+    /// Controller and plant in lock-step: the plant embedded, or in another process.
+    Loop {
+        sim: Box<ClosedLoop>,
+        last: Command,
+    },
     External(Box<External>),
 }
 
-/// The FMU's model: parameters, inputs and, once initialized, the run.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct LegController {
-    pub config: Config,
-    pub controller: ControllerKind,
-    pub plant: PlantMode,
-    pub inputs: State,
-    pub run: Option<Run>,
-    /// Built on demand to answer output reads during initialization mode.
-    #[serde(skip)]
-    provisional: Option<Run>,
-    /// The outputs since the last step or set, so that reading all of them costs one view.
-    #[serde(skip)]
-    view: Option<View>,
-}
-
-impl LegController {
-    fn build(&self) -> ModelResult<Run> {
-        let config = &self.config;
-        config.validate().map_err(|e| e.to_string())?;
-        match self.plant {
-            PlantMode::Embedded => {
-                let sim = ClosedLoop::new(config, self.controller).map_err(|e| e.to_string())?;
-                Ok(Run::Embedded {
-                    sim: Box::new(sim),
-                    last: Command::default(),
-                })
-            }
-            PlantMode::External => {
-                crate::sim::check_path_reachable(config).map_err(|e| e.to_string())?;
-                Ok(Run::External(Box::new(External::new(
-                    config,
-                    self.controller,
-                ))))
-            }
-        }
-    }
-
-    /// The outputs' values now; during initialization, of a provisional run.
-    fn view(&mut self) -> ModelResult<View> {
-        if let Some(view) = self.view {
-            return Ok(view);
-        }
-        let view = self.compute_view()?;
-        self.view = Some(view);
-        Ok(view)
-    }
-
-    fn compute_view(&mut self) -> ModelResult<View> {
-        if self.run.is_none() && self.provisional.is_none() {
-            self.provisional = Some(self.build()?);
-        }
-        let inputs = self.inputs;
-        let run = self
-            .run
-            .as_ref()
-            .or(self.provisional.as_ref())
-            .expect("built above");
-        Ok(match run {
-            Run::Embedded { sim, last } => View {
+impl Run {
+    /// The outputs' values: see the timing rules in `docs/fmu.md`.
+    fn view(&self, inputs: &State) -> View {
+        match self {
+            Run::Loop { sim, last } => View {
                 sample: Sample {
                     tau: last.tau,
                     kp: last.kp,
@@ -194,7 +147,97 @@ impl LegController {
                 sample: ext.sample,
                 summary: ext.metrics.summary(),
             },
-        })
+        }
+    }
+}
+
+/// The FMU's model: parameters, inputs and, once initialized, the run.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct LegController {
+    pub config: Config,
+    pub controller: ControllerKind,
+    pub plant: PlantMode,
+    pub inputs: State,
+    pub shm: ShmSettings,
+    pub run: Option<Run>,
+    /// Ports to other processes; never part of a saved state.
+    #[serde(skip)]
+    links: Links,
+    /// The remote plant must be configured and reset to this model's state first.
+    #[serde(skip)]
+    resync: bool,
+    /// Built on demand to answer output reads during initialization mode.
+    #[serde(skip)]
+    provisional: Option<Run>,
+    /// The outputs since the last step or set, so that reading all of them costs one view.
+    #[serde(skip)]
+    view: Option<View>,
+}
+
+impl LegController {
+    fn build(&self) -> ModelResult<Run> {
+        let config = &self.config;
+        config.validate().map_err(|e| e.to_string())?;
+        match self.plant {
+            PlantMode::Embedded | PlantMode::Shm => {
+                let sim = ClosedLoop::new(config, self.controller).map_err(|e| e.to_string())?;
+                Ok(Run::Loop {
+                    sim: Box::new(sim),
+                    last: Command::default(),
+                })
+            }
+            PlantMode::External => {
+                crate::sim::check_path_reachable(config).map_err(|e| e.to_string())?;
+                Ok(Run::External(Box::new(External::new(
+                    config,
+                    self.controller,
+                ))))
+            }
+        }
+    }
+
+    /// The outputs' values now; during initialization, of a provisional run.
+    fn view(&mut self) -> ModelResult<View> {
+        if let Some(view) = self.view {
+            return Ok(view);
+        }
+        let view = self.compute_view()?;
+        self.view = Some(view);
+        Ok(view)
+    }
+
+    fn compute_view(&mut self) -> ModelResult<View> {
+        if self.run.is_none() && self.provisional.is_none() {
+            self.provisional = Some(self.build()?);
+        }
+        let run = self
+            .run
+            .as_ref()
+            .or(self.provisional.as_ref())
+            .expect("built above");
+        Ok(run.view(&self.inputs))
+    }
+
+    /// In shm mode: connects to the leg's plant if not yet connected, and configures
+    /// and resets it to this model's state when it may differ (a new run, a restored
+    /// or deserialized FMU state).
+    fn sync_plant(&mut self) -> ModelResult {
+        if self.plant != PlantMode::Shm {
+            return Ok(());
+        }
+        if self.links.plant.is_none() {
+            self.links.connect_plant(&self.shm)?;
+            self.resync = true;
+        }
+        if self.resync {
+            let Some(Run::Loop { sim, .. }) = &self.run else {
+                return Err("the FMU is not initialized".into());
+            };
+            let (state, t) = (sim.plant.state, sim.time());
+            self.links.configure_and_reset(&self.config, state, t)?;
+            self.resync = false;
+        }
+        Ok(())
     }
 
     /// Any parameter or input change invalidates the provisional run and the view.
@@ -235,7 +278,10 @@ impl Model for LegController {
             controller: ControllerKind::ATJ,
             plant: PlantMode::Embedded,
             inputs: State::default(),
+            shm: ShmSettings::default(),
             run: None,
+            links: Links::default(),
+            resync: false,
             provisional: None,
             view: None,
         }
@@ -252,7 +298,16 @@ impl Model for LegController {
             Some(run) => run,
             None => self.build()?,
         });
+        self.resync = true;
+        self.sync_plant()?;
+        if self.shm.telemetry || self.plant == PlantMode::Shm {
+            self.links.open_telemetry(&self.shm)?;
+        }
         Ok(())
+    }
+
+    fn state_restored(&mut self) {
+        self.resync = true;
     }
 
     fn do_step(&mut self, _time: f64, step: f64) -> ModelResult {
@@ -264,24 +319,40 @@ impl Model for LegController {
                 "communicationStepSize = {step} s is not a whole multiple of control_period = {period} s"
             ));
         }
-        let inputs = self.inputs;
         self.view = None;
-        match self.run.as_mut().ok_or("the FMU is not initialized")? {
-            Run::Embedded { sim, last } => {
-                for _ in 0..ticks as u64 {
-                    let done = sim.tick().map_err(|e| e.to_string())?;
+        self.sync_plant()?;
+        let inputs = self.inputs;
+        let controller = self.controller;
+        let run = self.run.as_mut().ok_or("the FMU is not initialized")?;
+        for _ in 0..ticks as u64 {
+            match run {
+                Run::Loop { sim, last } => {
+                    let done = match &self.links.plant {
+                        None => sim.tick(),
+                        Some(link) => sim.tick_with(|plant, tau, period| {
+                            let r = links::lock(link)
+                                .step((*tau).into(), period)
+                                .map_err(crate::Error::Plant)?;
+                            plant.state = State {
+                                q: Vec3::from(r.q),
+                                qd: Vec3::from(r.qd),
+                            };
+                            Ok(())
+                        }),
+                    };
+                    let done = done.map_err(|e| {
+                        // The remote plant's state is unknown after a failure.
+                        e.to_string()
+                    })?;
                     *last = Command {
                         tau: done.tau,
                         kp: done.kp,
                         kd: done.kd,
                     };
                 }
+                Run::External(ext) => ext.tick(&inputs)?,
             }
-            Run::External(ext) => {
-                for _ in 0..ticks as u64 {
-                    ext.tick(&inputs)?;
-                }
-            }
+            self.links.publish(&run.view(&inputs), controller);
         }
         Ok(())
     }
@@ -289,13 +360,14 @@ impl Model for LegController {
     fn get_real(&mut self, var: &Variable) -> ModelResult<f64> {
         Ok(match entry(var).binding {
             Binding::Param(get) => *get(&mut self.config),
+            Binding::Shm(get) => *get(&mut self.shm),
             Binding::ParamVec(get, i) => get(&mut self.config)[i],
             Binding::LinkParam(get, i) => *get(&mut self.config.leg.links[i]),
             Binding::Input(Input::Q, i) => self.inputs.q[i],
             Binding::Input(Input::Qd, i) => self.inputs.qd[i],
             Binding::Output(get) => get(&self.view()?),
             Binding::OutputVec(get, i) => get(&self.view()?)[i],
-            Binding::Substeps | Binding::Controller | Binding::Plant => unreachable!("not Real"),
+            _ => unreachable!("not Real"),
         })
     }
 
@@ -304,6 +376,7 @@ impl Model for LegController {
         Self::check_domain(var, e.domain, value)?;
         match e.binding {
             Binding::Param(get) => *get(&mut self.config) = value,
+            Binding::Shm(get) => *get(&mut self.shm) = value,
             Binding::ParamVec(get, i) => get(&mut self.config)[i] = value,
             Binding::LinkParam(get, i) => *get(&mut self.config.leg.links[i]) = value,
             Binding::Input(Input::Q, i) => self.inputs.q[i] = value,
@@ -353,9 +426,10 @@ impl Model for LegController {
                 self.plant = match value {
                     1 => PlantMode::Embedded,
                     2 => PlantMode::External,
+                    3 => PlantMode::Shm,
                     _ => {
                         return Err(format!(
-                            "{value} is not a plant mode: embedded = 1, external = 2"
+                            "{value} is not a plant mode: embedded = 1, external = 2, shm = 3"
                         ));
                     }
                 }
@@ -366,17 +440,38 @@ impl Model for LegController {
         Ok(())
     }
 
-    fn get_boolean(&mut self, _var: &Variable) -> ModelResult<bool> {
-        unreachable!("the FMU has no Boolean variables")
+    fn get_boolean(&mut self, var: &Variable) -> ModelResult<bool> {
+        match entry(var).binding {
+            Binding::Telemetry => Ok(self.shm.telemetry),
+            _ => unreachable!("not Boolean"),
+        }
     }
-    fn set_boolean(&mut self, _var: &Variable, _value: bool) -> ModelResult {
-        unreachable!("the FMU has no Boolean variables")
+
+    fn set_boolean(&mut self, var: &Variable, value: bool) -> ModelResult {
+        match entry(var).binding {
+            Binding::Telemetry => self.shm.telemetry = value,
+            _ => unreachable!("not Boolean"),
+        }
+        self.changed();
+        Ok(())
     }
-    fn get_string(&mut self, _var: &Variable) -> ModelResult<String> {
-        unreachable!("the FMU has no String variables")
+
+    fn get_string(&mut self, var: &Variable) -> ModelResult<String> {
+        match entry(var).binding {
+            Binding::Leg => Ok(self.shm.leg.clone()),
+            _ => unreachable!("not String"),
+        }
     }
-    fn set_string(&mut self, _var: &Variable, _value: &str) -> ModelResult {
-        unreachable!("the FMU has no String variables")
+
+    fn set_string(&mut self, var: &Variable, value: &str) -> ModelResult {
+        match entry(var).binding {
+            Binding::Leg => {
+                self.shm.leg = quadleg_plant::ipc::LegName::new(value)?.as_str().to_owned()
+            }
+            _ => unreachable!("not String"),
+        }
+        self.changed();
+        Ok(())
     }
 }
 

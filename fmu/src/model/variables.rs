@@ -10,6 +10,7 @@ use std::sync::OnceLock;
 use quadleg_plant::{Link, Vec3};
 
 use super::View;
+use super::links::ShmSettings;
 use crate::config::Config;
 use crate::fmi2::description::{
     Causality, EnumType, ModelInfo, Start, Unit, VarType, Variability, Variable,
@@ -24,6 +25,9 @@ pub enum Binding {
     Substeps,
     Controller,
     Plant,
+    Shm(fn(&mut ShmSettings) -> &mut f64),
+    Leg,
+    Telemetry,
     Input(Input, usize),
     Output(fn(&View) -> f64),
     OutputVec(fn(&View) -> Vec3, usize),
@@ -292,6 +296,50 @@ impl Builder {
             )
         };
         self.push(var, Domain::Any, binding);
+    }
+
+    fn text(&mut self, name: &str, start: &str, description: &str, binding: Binding) {
+        let var = Variable {
+            start: Some(Start::String(start.into())),
+            ..plain(
+                name.into(),
+                VarType::String,
+                Causality::Parameter,
+                description.into(),
+            )
+        };
+        self.push(var, Domain::Any, binding);
+    }
+
+    fn flag(&mut self, name: &str, start: bool, description: &str, binding: Binding) {
+        let var = Variable {
+            start: Some(Start::Boolean(start)),
+            ..plain(
+                name.into(),
+                VarType::Boolean,
+                Causality::Parameter,
+                description.into(),
+            )
+        };
+        self.push(var, Domain::Any, binding);
+    }
+
+    fn shm(
+        &mut self,
+        name: &str,
+        domain: Domain,
+        description: &str,
+        get: fn(&mut ShmSettings) -> &mut f64,
+    ) {
+        let start = *get(&mut ShmSettings::default());
+        self.real(
+            name.into(),
+            Role::Parameter(start),
+            ("s", Some("ms")),
+            domain,
+            description.into(),
+            Binding::Shm(get),
+        );
     }
 
     fn output(
@@ -692,6 +740,26 @@ fn build() -> Vec<Entry> {
         None,
         axis("Derivative gain used for tau (ATJ adapts it; zero for SMC)"),
         |v| v.sample.kd,
+    );
+    // Added for plant = shm; appended to keep earlier value references stable.
+    b.text(
+        "leg",
+        "leg0",
+        "The leg whose iceoryx2 services to use: quadleg/<leg>/plant/* and quadleg/<leg>/telemetry",
+        Binding::Leg,
+    );
+    b.flag("telemetry", false, "Publish a telemetry sample every tick on quadleg/<leg>/telemetry (always on when plant = shm)", Binding::Telemetry);
+    b.shm(
+        "shm_timeout",
+        Positive,
+        "How long a step waits for the plant process before it fails (plant = shm)",
+        |s| &mut s.timeout,
+    );
+    b.shm(
+        "shm_spin",
+        NonNegative,
+        "How long a step busy-spins for the plant's answer before it blocks (plant = shm)",
+        |s| &mut s.spin,
     );
     b.entries
 }

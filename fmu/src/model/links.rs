@@ -1,0 +1,128 @@
+//! The FMU's connections to other processes over iceoryx2: the leg's plant (plant =
+//! shm) and the telemetry publisher. Ports cannot be saved in an FMU state, so they
+//! live here, outside the serialised model; clones share them.
+
+use std::fmt;
+use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
+use std::time::Duration;
+
+use quadleg_plant::State;
+use quadleg_plant::ipc::Telemetry;
+use quadleg_plant::ipc::client::{PlantLink, WaitPolicy};
+use quadleg_plant::ipc::names::LegName;
+use quadleg_plant::ipc::server::params_of;
+use quadleg_plant::ipc::telemetry::TelemetryPublisher;
+use serde::{Deserialize, Serialize};
+
+use super::View;
+use crate::config::Config;
+use crate::control::ControllerKind;
+use crate::fmi2::ModelResult;
+
+/// The shm and telemetry parameters.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ShmSettings {
+    /// The leg whose plant and telemetry services to use.
+    pub leg: String,
+    /// Publish telemetry in embedded and external mode too (always on in shm mode).
+    pub telemetry: bool,
+    /// How long a doStep waits for the plant before failing, s.
+    pub timeout: f64,
+    /// How long it busy-spins before blocking, s.
+    pub spin: f64,
+}
+
+impl Default for ShmSettings {
+    fn default() -> Self {
+        Self {
+            leg: "leg0".into(),
+            telemetry: false,
+            timeout: 1.0,
+            spin: 200e-6,
+        }
+    }
+}
+
+/// Locks a shared port, recovering it after a panic elsewhere.
+pub fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
+#[derive(Clone, Default)]
+pub struct Links {
+    pub plant: Option<Arc<Mutex<PlantLink>>>,
+    telemetry: Option<Arc<Mutex<TelemetryPublisher>>>,
+}
+
+impl fmt::Debug for Links {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Links")
+            .field("plant", &self.plant.is_some())
+            .field("telemetry", &self.telemetry.is_some())
+            .finish()
+    }
+}
+
+impl Links {
+    pub fn connect_plant(&mut self, shm: &ShmSettings) -> ModelResult {
+        let leg = LegName::new(&shm.leg)?;
+        let wait = WaitPolicy {
+            spin: Duration::from_secs_f64(shm.spin),
+            timeout: Duration::from_secs_f64(shm.timeout),
+        };
+        quadleg_plant::ipc::node::quiet_logs();
+        self.plant = Some(Arc::new(Mutex::new(PlantLink::connect(&leg, wait)?)));
+        Ok(())
+    }
+
+    /// Gives the remote plant this model's parameters and state.
+    pub fn configure_and_reset(&self, config: &Config, state: State, t: f64) -> ModelResult {
+        let Some(link) = &self.plant else {
+            return Err("not connected to a plant".into());
+        };
+        let mut link = lock(link);
+        link.configure(params_of(&config.leg, &config.plant))?;
+        link.reset(state.q.into(), state.qd.into(), t)?;
+        Ok(())
+    }
+
+    pub fn open_telemetry(&mut self, shm: &ShmSettings) -> ModelResult {
+        if self.telemetry.is_none() {
+            let leg = LegName::new(&shm.leg)?;
+            self.telemetry = Some(Arc::new(Mutex::new(TelemetryPublisher::new(&leg)?)));
+        }
+        Ok(())
+    }
+
+    /// Publishes the outputs after a tick. Telemetry never stops the control loop:
+    /// a failed send is dropped.
+    #[inline]
+    pub fn publish(&self, view: &View, controller: ControllerKind) {
+        let Some(publisher) = &self.telemetry else {
+            return;
+        };
+        let s = &view.sample;
+        let sample = Telemetry {
+            controller: match controller {
+                ControllerKind::SMC => 1,
+                ControllerKind::TJ => 2,
+                ControllerKind::ATJ => 3,
+            },
+            tick: s.k,
+            t: s.t,
+            q: s.q.into(),
+            qd: s.qd.into(),
+            p: s.p.into(),
+            p_d: s.p_d.into(),
+            e: s.e.into(),
+            tau: s.tau.into(),
+            kp: s.kp.into(),
+            kd: s.kd.into(),
+            rmse: view.summary.rmse.into(),
+            rmse_norm: view.summary.rmse_norm,
+            energy: view.summary.energy,
+            ..Telemetry::default()
+        };
+        let _ = lock(publisher).publish(sample);
+    }
+}

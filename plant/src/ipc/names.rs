@@ -1,0 +1,75 @@
+//! Leg names and the service names derived from them.
+
+use core::fmt;
+
+/// A leg's name: 1–32 characters of `[A-Za-z0-9_-]`, so that every service name built
+/// from it is valid everywhere (iceoryx2, zenoh key expressions, file names).
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct LegName(String);
+
+impl LegName {
+    pub fn new(name: &str) -> Result<Self, String> {
+        let ok = !name.is_empty()
+            && name.len() <= 32
+            && name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+        if ok {
+            Ok(Self(name.to_owned()))
+        } else {
+            Err(format!(
+                "invalid leg name `{name}`: use 1 to 32 characters of A-Z, a-z, 0-9, '_' and '-'"
+            ))
+        }
+    }
+
+    pub fn as_str(&self) -> &str {
+        &self.0
+    }
+}
+
+impl fmt::Display for LegName {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+/// The root of every quadleg service name.
+pub const ROOT: &str = "quadleg";
+
+/// The services of one leg.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Services {
+    /// Publish-subscribe, [`super::PlantRequest`]: controller → plant.
+    pub request: String,
+    /// Publish-subscribe, [`super::PlantResponse`]: plant → controller.
+    pub response: String,
+    /// Event: the plant waits on it when idle; controllers notify it.
+    pub plant_wake: String,
+    /// Event: a blocked controller waits on it; the plant notifies it on request.
+    pub controller_wake: String,
+    /// Publish-subscribe, [`super::Telemetry`]: controller → bridge and tools.
+    pub telemetry: String,
+}
+
+impl Services {
+    pub fn of(leg: &LegName) -> Self {
+        let base = format!("{ROOT}/{leg}");
+        Self {
+            request: format!("{base}/plant/request"),
+            response: format!("{base}/plant/response"),
+            plant_wake: format!("{base}/plant/wake"),
+            controller_wake: format!("{base}/controller/wake"),
+            telemetry: format!("{base}/telemetry"),
+        }
+    }
+
+    /// The leg of a telemetry service name, for discovery.
+    pub fn leg_of_telemetry(service: &str) -> Option<LegName> {
+        let leg = service
+            .strip_prefix(ROOT)?
+            .strip_prefix('/')?
+            .strip_suffix("/telemetry")?;
+        LegName::new(leg).ok()
+    }
+}
