@@ -24,6 +24,7 @@ from fmpy.logging import addLoggerProxy
 ROOT = Path(__file__).resolve().parents[2]
 FMU = Path(os.environ.get("QUADLEG_FMU", ROOT / "target/fmu/QuadLegController.fmu"))
 QUADLEG = Path(os.environ.get("QUADLEG_BIN", ROOT / "target/release/quadleg"))
+PLANT = Path(os.environ.get("QUADLEG_PLANT", ROOT / "target/release/quadleg-plant"))
 CODES = {"SMC": 1, "TJ": 2, "ATJ": 3}
 NOMINAL_MM = [20.0, 4.0, -12.0]
 
@@ -140,3 +141,49 @@ def slave(md, unzipped):
     for s in made:
         if getattr(s.fmu, "component", None):
             s.close()
+
+
+_legs = iter(range(1_000_000))
+
+
+def unique_leg(tag="t"):
+    """A leg name no other test or test run uses: service names derive from it."""
+    return f"{tag}{os.getpid()}x{next(_legs)}"
+
+
+class PlantProcess:
+    """A quadleg-plant process this test started, stopped by its PID."""
+
+    def __init__(self, *legs):
+        assert PLANT.is_file(), f"{PLANT} is missing: run `cargo build --release -p quadleg-plant`"
+        self.legs = legs
+        args = [str(PLANT)] + [a for leg in legs for a in ("--leg", leg)]
+        self.proc = subprocess.Popen(args, stderr=subprocess.PIPE, text=True)
+        # The plant reports on stderr once its services exist.
+        line = self.proc.stderr.readline()
+        assert "serving" in line, line
+
+    def kill(self, sig):
+        self.proc.send_signal(sig)
+        return self.proc.wait(timeout=10)
+
+    def stop(self):
+        if self.proc.poll() is None:
+            import signal
+
+            return self.kill(signal.SIGTERM)
+        return self.proc.returncode
+
+
+@pytest.fixture
+def plant():
+    started = []
+
+    def start(*legs):
+        p = PlantProcess(*legs)
+        started.append(p)
+        return p
+
+    yield start
+    for p in started:
+        p.stop()

@@ -96,7 +96,11 @@ fn test() -> Result {
         ])
         .current_dir(root())
         .env("QUADLEG_FMU", &fmu)
-        .env("QUADLEG_BIN", target.join("release").join("quadleg")))
+        .env("QUADLEG_BIN", target.join("release").join("quadleg"))
+        .env(
+            "QUADLEG_PLANT",
+            target.join("release").join("quadleg-plant"),
+        ))
 }
 
 fn bench() -> Result {

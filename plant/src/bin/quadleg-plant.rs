@@ -49,12 +49,14 @@ fn run(cli: &Cli) -> Result<(), String> {
     }
     let node = node::node::<ipc::Service>(&format!("quadleg-plant-{}", std::process::id()))?;
     let names: Vec<&str> = legs.iter().map(LegName::as_str).collect();
-    eprintln!(
-        "quadleg-plant: serving {} (pid {}); stop with Ctrl-C",
-        names.join(", "),
-        std::process::id()
-    );
-    server::serve(&node, &legs, &stop)?;
+    server::serve(&node, &legs, &stop, || {
+        // Tests and scripts wait for this line: the services exist from here on.
+        eprintln!(
+            "quadleg-plant: serving {} (pid {}); stop with Ctrl-C",
+            names.join(", "),
+            std::process::id()
+        );
+    })?;
     eprintln!("quadleg-plant: stopped");
     Ok(())
 }

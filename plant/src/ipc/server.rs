@@ -247,8 +247,14 @@ impl LegServer {
 }
 
 /// Serves `legs` until `stop` is set: spin while requests come, sleep on the legs'
-/// wake-up events after [`IDLE_SPIN`] without any.
-pub fn serve(node: &Node<S>, legs: &[LegName], stop: &AtomicBool) -> Result<(), String> {
+/// wake-up events after [`IDLE_SPIN`] without any. `ready` runs once every leg's
+/// services exist.
+pub fn serve(
+    node: &Node<S>,
+    legs: &[LegName],
+    stop: &AtomicBool,
+    ready: impl FnOnce(),
+) -> Result<(), String> {
     let (mut servers, wakes): (Vec<_>, Vec<_>) = legs
         .iter()
         .map(|leg| LegServer::new(node, leg.clone()))
@@ -264,6 +270,7 @@ pub fn serve(node: &Node<S>, legs: &[LegName], stop: &AtomicBool) -> Result<(), 
         .map(|w| waitset.attach_notification(w))
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| format!("cannot attach a wake-up event: {e:?}"))?;
+    ready();
     let mut last_request = Instant::now();
     while !stop.load(Ordering::Relaxed) {
         let mut served = 0;

@@ -1,0 +1,239 @@
+//! The plant's side of the shared-memory contract: request handling, names, and the
+//! `quadleg-plant` process's lifecycle.
+
+use std::io::{BufRead, BufReader};
+use std::process::{Command, Stdio};
+use std::time::Duration;
+
+use iceoryx2::prelude::*;
+use quadleg_plant::ipc::client::{PlantLink, WaitPolicy};
+use quadleg_plant::ipc::names::{LegName, Services};
+use quadleg_plant::ipc::node::config;
+use quadleg_plant::ipc::server::{LegState, params_of};
+use quadleg_plant::ipc::{PROTOCOL_VERSION, PlantRequest, kind, status};
+use quadleg_plant::{Leg, Plant, PlantConfig, Vec3};
+
+fn request(kind: u32) -> PlantRequest {
+    PlantRequest {
+        version: PROTOCOL_VERSION,
+        kind,
+        seq: 7,
+        ..PlantRequest::default()
+    }
+}
+
+fn configured() -> LegState {
+    let mut state = LegState::default();
+    let params = params_of(
+        &Leg::default(),
+        &PlantConfig {
+            substeps: 10,
+            mass_uncertainty: 0.2,
+        },
+    );
+    assert_eq!(
+        state
+            .handle(&PlantRequest {
+                params,
+                ..request(kind::CONFIGURE)
+            })
+            .status,
+        status::OK
+    );
+    state
+}
+
+#[test]
+fn requests_are_checked_and_answered_with_their_sequence_number() {
+    let mut state = LegState::default();
+    let r = state.handle(&PlantRequest {
+        version: 99,
+        ..request(kind::STEP)
+    });
+    assert_eq!(
+        (r.status, r.seq, r.version),
+        (status::BAD_VERSION, 7, PROTOCOL_VERSION)
+    );
+    assert_eq!(state.handle(&request(kind::STEP)).status, status::NOT_READY);
+    assert_eq!(
+        state.handle(&request(kind::RESET)).status,
+        status::NOT_READY
+    );
+    assert_eq!(state.handle(&request(42)).status, status::BAD_REQUEST);
+    let mut params = params_of(&Leg::default(), &PlantConfig::default());
+    params.mass[1] = f64::NAN;
+    assert_eq!(
+        state
+            .handle(&PlantRequest {
+                params,
+                ..request(kind::CONFIGURE)
+            })
+            .status,
+        status::BAD_REQUEST
+    );
+    params.mass[1] = 0.3;
+    params.substeps = 0;
+    assert_eq!(
+        state
+            .handle(&PlantRequest {
+                params,
+                ..request(kind::CONFIGURE)
+            })
+            .status,
+        status::BAD_REQUEST
+    );
+
+    let mut state = configured();
+    assert_eq!(
+        state.handle(&request(kind::STEP)).status,
+        status::NOT_READY,
+        "configured but not reset"
+    );
+    let reset = PlantRequest {
+        q: [0.1, -2.9, 0.8],
+        t: 0.5,
+        ..request(kind::RESET)
+    };
+    assert_eq!(
+        state
+            .handle(&PlantRequest {
+                qd: [f64::NAN, 0.0, 0.0],
+                ..reset
+            })
+            .status,
+        status::BAD_REQUEST
+    );
+    assert_eq!(state.handle(&reset).status, status::OK);
+    for (tau, dt) in [
+        ([0.0; 3], 0.0),
+        ([0.0; 3], -1e-3),
+        ([f64::INFINITY, 0.0, 0.0], 1e-3),
+    ] {
+        assert_eq!(
+            state
+                .handle(&PlantRequest {
+                    tau,
+                    dt,
+                    ..request(kind::STEP)
+                })
+                .status,
+            status::BAD_REQUEST
+        );
+    }
+}
+
+#[test]
+fn steps_are_the_embedded_plant_bit_for_bit() {
+    let mut state = configured();
+    let q0 = [0.1, -2.9, 0.8];
+    state.handle(&PlantRequest {
+        q: q0,
+        ..request(kind::RESET)
+    });
+    let config = PlantConfig {
+        substeps: 10,
+        mass_uncertainty: 0.2,
+    };
+    let mut local = Plant::new(&Leg::default(), &config, Vec3::from(q0)).unwrap();
+    for k in 0..100 {
+        let tau = [0.01 * f64::from(k), -0.3, 0.2];
+        let r = state.handle(&PlantRequest {
+            tau,
+            dt: 1e-3,
+            ..request(kind::STEP)
+        });
+        let s = local.advance(&Vec3::from(tau), 1e-3).unwrap();
+        assert_eq!(
+            (r.status, r.q, r.qd),
+            (status::OK, <[f64; 3]>::from(s.q), <[f64; 3]>::from(s.qd))
+        );
+        assert!((r.t - f64::from(k + 1) * 1e-3).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn leg_names_and_service_names() {
+    for bad in ["", "a/b", "leg 0", "ü", &"x".repeat(33)] {
+        assert!(LegName::new(bad).is_err(), "{bad:?}");
+    }
+    let leg = LegName::new("front_left-1").unwrap();
+    let s = Services::of(&leg);
+    assert_eq!(s.telemetry, "quadleg/front_left-1/telemetry");
+    assert_eq!(s.request, "quadleg/front_left-1/plant/request");
+    assert_eq!(Services::leg_of_telemetry(&s.telemetry), Some(leg));
+    assert_eq!(Services::leg_of_telemetry("quadleg/x/plant/request"), None);
+    assert_eq!(Services::leg_of_telemetry("other/x/telemetry"), None);
+}
+
+#[test]
+fn connecting_to_a_leg_nobody_serves_fails_at_once() {
+    let leg = LegName::new(&format!("nobody{}", std::process::id())).unwrap();
+    let started = std::time::Instant::now();
+    let Err(e) = PlantLink::connect(&leg, WaitPolicy::default()) else {
+        panic!("connected to nothing")
+    };
+    assert!(started.elapsed() < Duration::from_millis(500));
+    assert!(
+        e.contains("no plant serves leg") && e.contains(&format!("quadleg-plant --leg {leg}")),
+        "{e}"
+    );
+}
+
+#[test]
+fn the_plant_process_serves_and_cleans_up_on_sigterm() {
+    let leg = LegName::new(&format!("life{}", std::process::id())).unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_quadleg-plant"))
+        .args(["--leg", leg.as_str()])
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut line = String::new();
+    BufReader::new(child.stderr.as_mut().unwrap())
+        .read_line(&mut line)
+        .unwrap();
+    assert!(line.contains(&format!("serving {leg}")), "{line}");
+
+    let mut link = PlantLink::connect(&leg, WaitPolicy::default()).unwrap();
+    link.configure(params_of(&Leg::default(), &PlantConfig::default()))
+        .unwrap();
+    let r = link.reset([0.0, -2.9, 0.8], [0.0; 3], 0.0).unwrap();
+    assert_eq!(r.q, [0.0, -2.9, 0.8]);
+    let r = link.step([0.0; 3], 1e-3).unwrap();
+    assert!(
+        r.q[1] != -2.9 && (r.t - 1e-3).abs() < 1e-15,
+        "the leg falls under gravity"
+    );
+    let err = link.step([0.0; 3], -1.0).unwrap_err();
+    assert!(
+        err.contains("refused") && err.contains("bad request"),
+        "{err}"
+    );
+    drop(link);
+
+    unsafe { libc::kill(child.id() as i32, libc::SIGTERM) };
+    let status = child.wait().unwrap();
+    assert!(status.success(), "{status:?}");
+    let name: ServiceName = Services::of(&leg).request.as_str().try_into().unwrap();
+    let exists =
+        ipc::Service::does_exist(&name, &config(), MessagingPattern::PublishSubscribe).unwrap();
+    assert!(!exists, "the plant removed its services on exit");
+}
+
+#[test]
+fn the_plant_rejects_bad_command_lines() {
+    let out = Command::new(env!("CARGO_BIN_EXE_quadleg-plant"))
+        .args(["--leg", "a/b"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("invalid leg name `a/b`"));
+    let out = Command::new(env!("CARGO_BIN_EXE_quadleg-plant"))
+        .args(["--leg", "x", "--leg", "x"])
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&out.stderr).contains("leg `x` is named twice"));
+    let out = Command::new(env!("CARGO_BIN_EXE_quadleg-plant"))
+        .output()
+        .unwrap();
+    assert!(!out.status.success(), "at least one --leg");
+}
