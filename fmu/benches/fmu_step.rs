@@ -35,6 +35,13 @@ unsafe extern "C" {
     fn fmi2ExitInitializationMode(c: Component) -> Status;
     fn fmi2DoStep(c: Component, t: f64, h: f64, no_prior: i32) -> Status;
     fn fmi2GetReal(c: Component, vr: *const ValueReference, n: usize, v: *mut f64) -> Status;
+    fn fmi2SetInteger(c: Component, vr: *const ValueReference, n: usize, v: *const i32) -> Status;
+    fn fmi2SetString(
+        c: Component,
+        vr: *const ValueReference,
+        n: usize,
+        v: *const FmiString,
+    ) -> Status;
 }
 
 unsafe extern "C" fn silent(
@@ -49,7 +56,17 @@ unsafe extern "C" fn silent(
 /// Steps one run at a time: at most this many ticks before a fresh instance.
 const RUN: u64 = 2900;
 
-fn instance() -> Component {
+fn vr(name: &str) -> ValueReference {
+    LegController::info()
+        .variables
+        .iter()
+        .find(|v| v.name == name)
+        .expect(name)
+        .value_reference
+}
+
+/// An initialized instance; with `leg`, in plant = shm mode against that leg.
+fn instance_for(leg: Option<&str>) -> Component {
     let cb = CallbackFunctions {
         // SAFETY: same leading arguments; the FMU passes no variadic ones.
         logger: Some(unsafe {
@@ -69,9 +86,71 @@ fn instance() -> Component {
         let c = fmi2Instantiate(name.as_ptr(), 1, guid.as_ptr(), std::ptr::null(), &cb, 0, 0);
         assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), Status::Ok);
         assert_eq!(fmi2EnterInitializationMode(c), Status::Ok);
+        if let Some(leg) = leg {
+            let leg = CString::new(leg).unwrap();
+            assert_eq!(fmi2SetInteger(c, &vr("plant"), 1, &3), Status::Ok);
+            assert_eq!(fmi2SetString(c, &vr("leg"), 1, &leg.as_ptr()), Status::Ok);
+        }
         assert_eq!(fmi2ExitInitializationMode(c), Status::Ok);
         c
     }
+}
+
+fn instance() -> Component {
+    instance_for(None)
+}
+
+/// Whole 3-s runs through the C ABI, embedded and against a `quadleg-plant` process:
+/// 3 s divided by these times is the real-time factor.
+fn full_runs(c: &mut Criterion) {
+    let plant_bin = std::env::current_exe()
+        .unwrap()
+        .parent()
+        .unwrap()
+        .parent()
+        .unwrap()
+        .join("quadleg-plant");
+    let leg = format!("bench{}", std::process::id());
+    let mut plant = std::process::Command::new(&plant_bin)
+        .args(["--leg", &leg])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap_or_else(|e| {
+            panic!(
+                "{}: {e} (build it with cargo build --release -p quadleg-plant)",
+                plant_bin.display()
+            )
+        });
+    let mut line = String::new();
+    std::io::BufRead::read_line(
+        &mut std::io::BufReader::new(plant.stderr.as_mut().unwrap()),
+        &mut line,
+    )
+    .unwrap();
+    let mut g = c.benchmark_group("full_run_3s_through_fmi_atj");
+    g.sample_size(20);
+    for (name, leg) in [("embedded", None), ("shm", Some(leg.as_str()))] {
+        g.bench_function(name, |b| {
+            b.iter_custom(|iters| {
+                let mut total = Duration::ZERO;
+                for _ in 0..iters {
+                    let c = instance_for(leg);
+                    let start = Instant::now();
+                    for k in 0..3000 {
+                        unsafe {
+                            assert_eq!(fmi2DoStep(c, f64::from(k) * 1e-3, 1e-3, 1), Status::Ok)
+                        };
+                    }
+                    total += start.elapsed();
+                    unsafe { fmi2FreeInstance(c) };
+                }
+                total
+            })
+        });
+    }
+    g.finish();
+    unsafe { libc::kill(plant.id() as i32, libc::SIGTERM) };
+    let _ = plant.wait();
 }
 
 /// Times `iters` calls of `step(k)`, in runs of at most RUN ticks from a fresh start.
@@ -164,5 +243,5 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+criterion_group!(benches, bench, full_runs);
 criterion_main!(benches);

@@ -237,3 +237,69 @@ fn the_plant_rejects_bad_command_lines() {
         .unwrap();
     assert!(!out.status.success(), "at least one --leg");
 }
+
+#[test]
+fn message_layouts_are_the_documented_ones() {
+    use quadleg_plant::ipc::{PlantParams, PlantResponse, Telemetry};
+    use std::mem::{offset_of, size_of};
+    // docs/ipc.md gives these offsets to C, C++ and Python peers: keep them.
+    assert_eq!(size_of::<PlantParams>(), 136);
+    assert_eq!(size_of::<PlantRequest>(), 248);
+    assert_eq!(
+        [
+            offset_of!(PlantRequest, seq),
+            offset_of!(PlantRequest, flags),
+            offset_of!(PlantRequest, tau),
+            offset_of!(PlantRequest, dt),
+            offset_of!(PlantRequest, q),
+            offset_of!(PlantRequest, qd),
+            offset_of!(PlantRequest, t),
+            offset_of!(PlantRequest, params)
+        ],
+        [8, 16, 24, 48, 56, 80, 104, 112]
+    );
+    assert_eq!(
+        [
+            offset_of!(PlantParams, length),
+            offset_of!(PlantParams, gravity),
+            offset_of!(PlantParams, mass_uncertainty),
+            offset_of!(PlantParams, substeps)
+        ],
+        [24, 96, 120, 128]
+    );
+    assert_eq!(size_of::<PlantResponse>(), 72);
+    assert_eq!(
+        [
+            offset_of!(PlantResponse, status),
+            offset_of!(PlantResponse, seq),
+            offset_of!(PlantResponse, t),
+            offset_of!(PlantResponse, q),
+            offset_of!(PlantResponse, qd)
+        ],
+        [4, 8, 16, 24, 48]
+    );
+    assert_eq!(size_of::<Telemetry>(), 264);
+    assert_eq!(
+        [
+            offset_of!(Telemetry, seq),
+            offset_of!(Telemetry, tick),
+            offset_of!(Telemetry, t),
+            offset_of!(Telemetry, q),
+            offset_of!(Telemetry, tau),
+            offset_of!(Telemetry, rmse),
+            offset_of!(Telemetry, rmse_norm),
+            offset_of!(Telemetry, energy)
+        ],
+        [8, 16, 24, 32, 152, 224, 248, 256]
+    );
+    use iceoryx2::prelude::ZeroCopySend;
+    assert_eq!(
+        unsafe { PlantRequest::type_name() },
+        "quadleg::PlantRequest.v1"
+    );
+    assert_eq!(
+        unsafe { PlantResponse::type_name() },
+        "quadleg::PlantResponse.v1"
+    );
+    assert_eq!(unsafe { Telemetry::type_name() }, "quadleg::Telemetry.v1");
+}
