@@ -1,0 +1,178 @@
+//! One bridged leg: its iceoryx2 telemetry subscriber, its zenoh publisher, its
+//! liveliness token and its status queryable.
+
+use std::sync::{Arc, Mutex, PoisonError};
+use std::time::{Duration, Instant};
+
+use iceoryx2::port::subscriber::Subscriber;
+use iceoryx2::prelude::*;
+use iceoryx2::service::port_factory::publish_subscribe::PortFactory as PubSubFactory;
+use quadleg_plant::ipc::Telemetry;
+use quadleg_plant::ipc::names::{LegName, ROOT};
+use quadleg_plant::ipc::telemetry::{SUBSCRIBER_BUFFER, open_service};
+use zenoh::bytes::Encoding;
+use zenoh::liveliness::LivelinessToken;
+use zenoh::pubsub::Publisher;
+use zenoh::qos::CongestionControl;
+use zenoh::query::Queryable;
+use zenoh::{Session, Wait};
+
+use crate::wire::{self, RECORD, SCHEMA};
+
+type S = ipc::Service;
+
+/// Rate control: publish every `decimate`-th sample, `batch` records per message.
+#[derive(Clone, Copy, Debug)]
+pub struct Rate {
+    pub decimate: u64,
+    pub batch: usize,
+    /// A partial batch goes out after this long.
+    pub flush: Duration,
+}
+
+#[derive(Default)]
+struct Counters {
+    latest: Option<Telemetry>,
+    received: u64,
+    lost: u64,
+    published: u64,
+}
+
+pub struct BridgedLeg {
+    pub leg: LegName,
+    service: PubSubFactory<S, Telemetry, ()>,
+    subscriber: Subscriber<S, Telemetry, ()>,
+    publisher: Publisher<'static>,
+    _token: LivelinessToken,
+    _status: Queryable<()>,
+    counters: Arc<Mutex<Counters>>,
+    next_seq: Option<u64>,
+    batch: Vec<u8>,
+    batch_started: Instant,
+    /// When the leg's last telemetry publisher went away, if it has.
+    orphaned_since: Option<Instant>,
+}
+
+fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
+impl BridgedLeg {
+    pub fn new(node: &Node<S>, session: &Session, leg: LegName) -> Result<Self, String> {
+        let service = open_service(node, &leg)?;
+        let subscriber = service
+            .subscriber_builder()
+            .buffer_size(SUBSCRIBER_BUFFER)
+            .create()
+            .map_err(|e| format!("cannot subscribe to the telemetry of leg `{leg}`: {e:?}"))?;
+        let key = format!("{ROOT}/{leg}/telemetry");
+        let publisher = session
+            .declare_publisher(key.clone())
+            .congestion_control(CongestionControl::Drop)
+            .encoding(Encoding::APPLICATION_OCTET_STREAM.with_schema(SCHEMA))
+            .wait()
+            .map_err(|e| format!("cannot declare zenoh publisher {key}: {e}"))?;
+        let token = session
+            .liveliness()
+            .declare_token(format!("{ROOT}/{leg}/alive"))
+            .wait()
+            .map_err(|e| format!("cannot declare liveliness of leg `{leg}`: {e}"))?;
+        let counters = Arc::new(Mutex::new(Counters::default()));
+        let status = {
+            let counters = Arc::clone(&counters);
+            let name = leg.to_string();
+            session
+                .declare_queryable(format!("{ROOT}/{leg}/status"))
+                .callback(move |query| {
+                    let c = lock(&counters);
+                    let json = wire::status_json(
+                        &name,
+                        c.latest.as_ref(),
+                        c.received,
+                        c.lost,
+                        c.published,
+                    );
+                    drop(c);
+                    let _ = query
+                        .reply(query.key_expr().clone(), json)
+                        .encoding(Encoding::APPLICATION_JSON)
+                        .wait();
+                })
+                .wait()
+                .map_err(|e| format!("cannot declare the status queryable of leg `{leg}`: {e}"))?
+        };
+        Ok(Self {
+            leg,
+            service,
+            subscriber,
+            publisher,
+            _token: token,
+            _status: status,
+            counters,
+            next_seq: None,
+            batch: Vec::new(),
+            batch_started: Instant::now(),
+            orphaned_since: None,
+        })
+    }
+
+    /// Forwards every pending sample; returns how many were received.
+    pub fn pump(&mut self, rate: &Rate) -> Result<usize, String> {
+        let mut n = 0;
+        while let Some(sample) = self
+            .subscriber
+            .receive()
+            .map_err(|e| format!("telemetry of leg `{}`: {e:?}", self.leg))?
+        {
+            let t = *sample;
+            drop(sample);
+            n += 1;
+            let mut c = lock(&self.counters);
+            c.received += 1;
+            // A new publisher (a new FMU instance) starts again from 0.
+            match self.next_seq {
+                Some(expected) if t.seq > expected => c.lost += t.seq - expected,
+                _ => {}
+            }
+            self.next_seq = Some(t.seq + 1);
+            c.latest = Some(t);
+            drop(c);
+            if t.seq % rate.decimate == 0 {
+                if self.batch.is_empty() {
+                    self.batch_started = Instant::now();
+                }
+                wire::encode(&t, &mut self.batch);
+                if self.batch.len() >= rate.batch * RECORD {
+                    self.flush()?;
+                }
+            }
+        }
+        if !self.batch.is_empty() && self.batch_started.elapsed() >= rate.flush {
+            self.flush()?;
+        }
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> Result<(), String> {
+        let records = (self.batch.len() / RECORD) as u64;
+        let payload = std::mem::take(&mut self.batch);
+        // Congestion control Drop: a slow zenoh subscriber loses messages, the bridge never waits.
+        self.publisher
+            .put(payload)
+            .wait()
+            .map_err(|e| format!("zenoh put for leg `{}`: {e}", self.leg))?;
+        lock(&self.counters).published += records;
+        Ok(())
+    }
+
+    /// Whether any controller still publishes this leg's telemetry; a leg without
+    /// one for `grace` is gone.
+    pub fn gone(&mut self, grace: Duration) -> bool {
+        if self.service.dynamic_config().number_of_publishers() > 0 {
+            self.orphaned_since = None;
+            return false;
+        }
+        let since = *self.orphaned_since.get_or_insert_with(Instant::now);
+        since.elapsed() >= grace
+    }
+}

@@ -1,0 +1,147 @@
+//! `quadleg-bridge`: finds every leg's iceoryx2 telemetry as it appears and
+//! republishes it over zenoh, read-only, on `quadleg/<leg>/telemetry`, with a status
+//! queryable and liveliness per leg.
+
+mod leg;
+mod settings;
+mod wire;
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+use clap::Parser;
+use iceoryx2::prelude::*;
+use iceoryx2::service::static_config::messaging_pattern::MessagingPattern as Pattern;
+use quadleg_plant::ipc::Telemetry;
+use quadleg_plant::ipc::names::{LegName, Services};
+use quadleg_plant::ipc::node;
+use zenoh::Wait;
+
+use leg::{BridgedLeg, Rate};
+
+#[derive(Parser)]
+#[command(
+    name = "quadleg-bridge",
+    version,
+    about = "Republish quadleg telemetry from iceoryx2 over zenoh (read-only)"
+)]
+struct Cli {
+    /// Listen on tcp/127.0.0.1:PORT (ignored with --config).
+    #[arg(long, default_value_t = settings::DEFAULT_PORT)]
+    port: u16,
+    /// A zenoh JSON5 config file that replaces the loopback defaults (multi-host, router, TLS, ACL).
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// Publish every Nth sample only.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+    decimate: u64,
+    /// Samples per zenoh message.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=1024))]
+    batch: u64,
+    /// How often to poll iceoryx2 for samples, in microseconds.
+    #[arg(long, default_value_t = 200)]
+    poll_us: u64,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(&cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("quadleg-bridge: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// The legs whose telemetry service exists with the contract's payload type.
+fn discover(config: &Config) -> Result<Vec<LegName>, String> {
+    let mut legs = Vec::new();
+    ipc::Service::list(config, |service| {
+        let details = &service.static_details;
+        if let (Some(leg), Pattern::PublishSubscribe(ps)) = (
+            Services::leg_of_telemetry(details.name().as_str()),
+            details.messaging_pattern(),
+        ) {
+            let ty = ps.message_type_details().payload.type_name().to_string();
+            if ty == unsafe { <Telemetry as ZeroCopySend>::type_name() } {
+                legs.push(leg);
+            }
+        }
+        CallbackProgression::Continue
+    })
+    .map_err(|e| format!("cannot list iceoryx2 services: {e:?}"))?;
+    Ok(legs)
+}
+
+fn run(cli: &Cli) -> Result<(), String> {
+    node::quiet_logs();
+    let zconfig = match &cli.config {
+        Some(path) => settings::from_file(path)?,
+        None => settings::loopback(cli.port)?,
+    };
+    let session = zenoh::open(zconfig)
+        .wait()
+        .map_err(|e| format!("cannot open the zenoh session: {e}"))?;
+    let stop = Arc::new(AtomicBool::new(false));
+    for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        signal_hook::flag::register(signal, Arc::clone(&stop))
+            .map_err(|e| format!("signal {signal}: {e}"))?;
+    }
+    let node = node::node::<ipc::Service>(&format!("quadleg-bridge-{}", std::process::id()))?;
+    let rate = Rate {
+        decimate: cli.decimate,
+        batch: cli.batch as usize,
+        flush: Duration::from_millis(10),
+    };
+    let poll = Duration::from_micros(cli.poll_us);
+    let mut legs: BTreeMap<LegName, BridgedLeg> = BTreeMap::new();
+    let mut last_discovery = Instant::now() - Duration::from_secs(1);
+    let where_ = cli
+        .config
+        .as_ref()
+        .map_or(format!("tcp/127.0.0.1:{}", cli.port), |p| {
+            p.display().to_string()
+        });
+    eprintln!(
+        "quadleg-bridge: zenoh on {where_} (pid {}); stop with Ctrl-C",
+        std::process::id()
+    );
+    while !stop.load(Ordering::Relaxed) {
+        if last_discovery.elapsed() >= Duration::from_millis(100) {
+            last_discovery = Instant::now();
+            for leg in discover(node.config())? {
+                if !legs.contains_key(&leg) {
+                    match BridgedLeg::new(&node, &session, leg.clone()) {
+                        Ok(b) => {
+                            eprintln!("quadleg-bridge: leg `{leg}` appeared");
+                            legs.insert(leg, b);
+                        }
+                        Err(e) => eprintln!("quadleg-bridge: skipping leg `{leg}`: {e}"),
+                    }
+                }
+            }
+            legs.retain(|leg, b| {
+                let gone = b.gone(Duration::from_millis(500));
+                if gone {
+                    eprintln!("quadleg-bridge: leg `{leg}` is gone");
+                }
+                !gone
+            });
+        }
+        let mut busy = false;
+        for b in legs.values_mut() {
+            busy |= b.pump(&rate)? > 0;
+        }
+        if !busy {
+            std::thread::sleep(poll);
+        }
+    }
+    drop(legs);
+    eprintln!("quadleg-bridge: stopped");
+    Ok(())
+}

@@ -1,0 +1,34 @@
+//! The bridge's zenoh configuration: loopback only and no scouting unless a config
+//! file says otherwise.
+
+use std::path::Path;
+
+use zenoh::Config;
+
+/// The default port on 127.0.0.1.
+pub const DEFAULT_PORT: u16 = 7447;
+
+/// A peer listening on `tcp/127.0.0.1:<port>` only, with multicast and gossip
+/// scouting off and nothing to connect to: nothing leaves the machine.
+pub fn loopback(port: u16) -> Result<Config, String> {
+    let mut c = Config::default();
+    let set = |c: &mut Config, key: &str, value: &str| {
+        c.insert_json5(key, value)
+            .map_err(|e| format!("zenoh config {key} = {value}: {e}"))
+    };
+    set(&mut c, "mode", r#""peer""#)?;
+    set(
+        &mut c,
+        "listen/endpoints",
+        &format!(r#"["tcp/127.0.0.1:{port}"]"#),
+    )?;
+    set(&mut c, "connect/endpoints", "[]")?;
+    set(&mut c, "scouting/multicast/enabled", "false")?;
+    set(&mut c, "scouting/gossip/enabled", "false")?;
+    Ok(c)
+}
+
+/// A zenoh JSON5 configuration file, which replaces every default above.
+pub fn from_file(path: &Path) -> Result<Config, String> {
+    Config::from_file(path).map_err(|e| format!("cannot use zenoh config {}: {e}", path.display()))
+}
