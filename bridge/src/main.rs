@@ -115,11 +115,11 @@ fn run(cli: &Cli) -> Result<(), String> {
         if last_discovery.elapsed() >= Duration::from_millis(100) {
             last_discovery = Instant::now();
             for leg in discover(node.config())? {
-                if !legs.contains_key(&leg) {
+                if let std::collections::btree_map::Entry::Vacant(slot) = legs.entry(leg.clone()) {
                     match BridgedLeg::new(&node, &session, leg.clone()) {
                         Ok(b) => {
                             eprintln!("quadleg-bridge: leg `{leg}` appeared");
-                            legs.insert(leg, b);
+                            slot.insert(b);
                         }
                         Err(e) => eprintln!("quadleg-bridge: skipping leg `{leg}`: {e}"),
                     }
