@@ -42,6 +42,9 @@ struct Cli {
     /// Samples per zenoh message.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=1024))]
     batch: u64,
+    /// Send a partial batch after this many milliseconds.
+    #[arg(long, default_value_t = 10)]
+    flush_ms: u64,
     /// How often to poll iceoryx2 for samples, in microseconds.
     #[arg(long, default_value_t = 200)]
     poll_us: u64,
@@ -96,7 +99,7 @@ fn run(cli: &Cli) -> Result<(), String> {
     let rate = Rate {
         decimate: cli.decimate,
         batch: cli.batch as usize,
-        flush: Duration::from_millis(10),
+        flush: Duration::from_millis(cli.flush_ms),
     };
     let poll = Duration::from_micros(cli.poll_us);
     let mut legs: BTreeMap<LegName, BridgedLeg> = BTreeMap::new();

@@ -25,6 +25,7 @@ ROOT = Path(__file__).resolve().parents[2]
 FMU = Path(os.environ.get("QUADLEG_FMU", ROOT / "target/fmu/QuadLegController.fmu"))
 QUADLEG = Path(os.environ.get("QUADLEG_BIN", ROOT / "target/release/quadleg"))
 PLANT = Path(os.environ.get("QUADLEG_PLANT", ROOT / "target/release/quadleg-plant"))
+BRIDGE = Path(os.environ.get("QUADLEG_BRIDGE", ROOT / "target/release/quadleg-bridge"))
 CODES = {"SMC": 1, "TJ": 2, "ATJ": 3}
 NOMINAL_MM = [20.0, 4.0, -12.0]
 
@@ -187,3 +188,57 @@ def plant():
     yield start
     for p in started:
         p.stop()
+
+
+def free_port():
+    import socket
+
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        return sock.getsockname()[1]
+
+
+class BridgeProcess:
+    """A quadleg-bridge process this test started, on its own port, stopped by PID."""
+
+    def __init__(self, *args, port=None):
+        assert BRIDGE.is_file(), f"{BRIDGE} is missing: run `cargo build --release -p quadleg-bridge`"
+        self.port = port or free_port()
+        self.proc = subprocess.Popen([str(BRIDGE), "--port", str(self.port), *args], stderr=subprocess.PIPE, text=True)
+        line = self.proc.stderr.readline()
+        assert "zenoh on" in line, line
+
+    def kill(self, sig):
+        self.proc.send_signal(sig)
+        return self.proc.wait(timeout=10)
+
+    def stop(self):
+        if self.proc.poll() is None:
+            import signal
+
+            return self.kill(signal.SIGTERM)
+        return self.proc.returncode
+
+
+@pytest.fixture
+def bridge():
+    started = []
+
+    def start(*args, port=None):
+        b = BridgeProcess(*args, port=port)
+        started.append(b)
+        return b
+
+    yield start
+    for b in started:
+        b.stop()
+
+
+def zenoh_client(port):
+    import zenoh
+
+    conf = zenoh.Config()
+    conf.insert_json5("mode", '"client"')
+    conf.insert_json5("connect/endpoints", f'["tcp/127.0.0.1:{port}"]')
+    conf.insert_json5("scouting/multicast/enabled", "false")
+    return zenoh.open(conf)

@@ -1,0 +1,243 @@
+"""quadleg-bridge: iceoryx2 telemetry over zenoh, watched by eclipse-zenoh subscribers."""
+
+import json
+import re
+import signal
+import struct
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import pytest
+import zenoh
+
+from conftest import BRIDGE, CODES, ROOT, unique_leg, zenoh_client
+
+T = 1e-3
+RECORD = struct.Struct("<IIQQd27ddd")
+WATCH = ["q[1]", "q[2]", "q[3]", "tau[1]", "tau[2]", "tau[3]", "rmse_norm", "energy"]
+
+
+def watched(r):
+    """The fields of a record that WATCH names, in that order."""
+    return [*r[5:8], *r[20:23], r[32], r[33]]
+
+
+def shm_fmu(slave, leg, name="fmu", plant_mode=3, controller=CODES["ATJ"], telemetry=False):
+    s = slave(name).instantiate()
+    s.fmu.setupExperiment(startTime=0.0, stopTime=3.0)
+    s.fmu.enterInitializationMode()
+    s.fmu.setInteger([s.vr["controller"], s.vr["plant"]], [controller, plant_mode])
+    s.fmu.setString([s.vr["leg"]], [leg])
+    s.fmu.setBoolean([s.vr["telemetry"]], [telemetry])
+    s.fmu.exitInitializationMode()
+    return s
+
+
+def paced(s, t0, t1, every=None):
+    """Steps at 1 kHz of wall time; returns the watched outputs after each step."""
+    rows = []
+    start = time.perf_counter()
+    for k in range(round((t1 - t0) / T)):
+        delay = start + k * T - time.perf_counter()
+        if delay > 0:
+            time.sleep(delay)
+        s.fmu.doStep(t0 + k * T, T)
+        rows.append(s.get(*WATCH))
+        if every:
+            every(k)
+    return rows
+
+
+class Collector:
+    def __init__(self, session, key):
+        self.records, self.sizes, self.encodings = [], [], []
+        self.lock = threading.Lock()
+        self.sub = session.declare_subscriber(key, self.on)
+
+    def on(self, sample):
+        data = sample.payload.to_bytes()
+        with self.lock:
+            self.sizes.append(len(data))
+            self.encodings.append(str(sample.encoding))
+            self.records.extend(RECORD.iter_unpack(data))
+
+
+def wait_alive(session, leg, timeout=5.0):
+    """Blocks until the bridge declares the leg alive."""
+    appeared = threading.Event()
+
+    def on(sample):
+        if sample.kind == zenoh.SampleKind.PUT:
+            appeared.set()
+
+    sub = session.liveliness().declare_subscriber(f"quadleg/{leg}/alive", on, history=True)
+    assert appeared.wait(timeout), f"leg {leg} never appeared"
+    sub.undeclare()
+
+
+def test_every_tick_arrives_at_1khz_with_the_fmus_values(slave, plant, bridge):
+    leg = unique_leg("z")
+    plant(leg)
+    b = bridge()
+    with zenoh_client(b.port) as session:
+        got = Collector(session, f"quadleg/{leg}/telemetry")
+        s = shm_fmu(slave, leg)
+        wait_alive(session, leg)
+        rows = paced(s, 0.0, 3.0)
+        time.sleep(0.3)
+    seqs = [r[2] for r in got.records]
+    assert seqs == list(range(3000)), f"{len(seqs)} samples, first gaps at {[i for i, x in enumerate(seqs) if x != i][:5]}"
+    assert all(e == "application/octet-stream;quadleg.Telemetry.v1" for e in got.encodings), set(got.encodings)
+    for k, (r, row) in enumerate(zip(got.records, rows)):
+        assert r[0] == 1 and r[3] == k + 1
+        assert watched(r) == row, f"sample {k}"
+
+
+def test_status_queryable_answers_with_the_latest_sample(slave, plant, bridge):
+    leg = unique_leg("q")
+    plant(leg)
+    b = bridge()
+    with zenoh_client(b.port) as session:
+        s = shm_fmu(slave, leg, controller=CODES["SMC"])
+        wait_alive(session, leg)
+        rows = paced(s, 0.0, 0.2)
+        time.sleep(0.1)
+        replies = [r.ok for r in session.get(f"quadleg/{leg}/status") if r.ok]
+        assert len(replies) == 1
+        status = json.loads(replies[0].payload.to_string())
+        assert status["leg"] == leg and status["schema"] == "quadleg.Telemetry.v1"
+        assert status["latest"]["tick"] == 200 and status["latest"]["controller"] == 1
+        assert status["latest"]["q"] == rows[-1][:3]
+        assert status["metrics"]["rmse_norm"] == rows[-1][6] and status["metrics"]["energy"] == rows[-1][7]
+        assert status["bridge"] == {"received": 200, "lost": 0, "published": 200}
+        assert [r for r in session.get(f"quadleg/{unique_leg('none')}/status")] == []
+
+
+def test_liveliness_appears_and_disappears(slave, bridge):
+    leg = unique_leg("live")
+    b = bridge()
+    events = []
+    with zenoh_client(b.port) as session:
+        sub = session.liveliness().declare_subscriber("quadleg/*/alive", lambda s: events.append((str(s.key_expr), s.kind)))
+        s = shm_fmu(slave, leg, plant_mode=1, telemetry=True)  # embedded, publishing telemetry
+        deadline = time.monotonic() + 3
+        while (f"quadleg/{leg}/alive", zenoh.SampleKind.PUT) not in events and time.monotonic() < deadline:
+            time.sleep(0.02)
+        assert (f"quadleg/{leg}/alive", zenoh.SampleKind.PUT) in events
+        paced(s, 0.0, 0.05)
+        s.close()  # the FMU and its telemetry publisher go away
+        deadline = time.monotonic() + 3
+        while (f"quadleg/{leg}/alive", zenoh.SampleKind.DELETE) not in events and time.monotonic() < deadline:
+            time.sleep(0.02)
+        assert (f"quadleg/{leg}/alive", zenoh.SampleKind.DELETE) in events, events
+        sub.undeclare()
+
+
+def test_bridge_killed_and_restarted_mid_run(slave, plant, bridge):
+    leg = unique_leg("restart")
+    plant(leg)
+    first = bridge()
+    port = first.port
+    with zenoh_client(port) as session:
+        got = Collector(session, f"quadleg/{leg}/telemetry")
+        s = shm_fmu(slave, leg, controller=CODES["TJ"])
+        wait_alive(session, leg)
+        reference = shm_fmu(slave, leg, name="reference", plant_mode=1, controller=CODES["TJ"])
+        restarted = {}
+
+        def chaos(k):
+            if k == 500:
+                first.kill(signal.SIGKILL)
+            if k == 900:
+                restarted["bridge"] = bridge(port=port)
+
+        rows = paced(s, 0.0, 2.0, every=chaos)
+        time.sleep(0.3)
+    expected = []
+    for k in range(2000):
+        reference.fmu.doStep(k * T, T)
+        expected.append(reference.get(*WATCH))
+    assert rows == expected, "the control results do not depend on the bridge"
+    seqs = [r[2] for r in got.records]
+    assert seqs[:400] == list(range(400)), "before the kill"
+    after = [x for x in seqs if x >= 1000]
+    assert after and after[-1] == 1999, "telemetry resumed after the restart"
+    assert after == list(range(after[0], 2000)), "and has no gaps since"
+
+
+def sockets_of(pid):
+    """(protocol, local address, port) of every socket the process has open."""
+    inodes = set()
+    for fd in Path(f"/proc/{pid}/fd").iterdir():
+        try:
+            m = re.match(r"socket:\[(\d+)\]", str(fd.readlink()))
+        except OSError:
+            continue
+        if m:
+            inodes.add(m.group(1))
+    found = []
+    for proto in ["tcp", "tcp6", "udp", "udp6"]:
+        for line in Path(f"/proc/{pid}/net/{proto}").read_text().splitlines()[1:]:
+            fields = line.split()
+            if fields[9] in inodes:
+                address, port = fields[1].split(":")
+                found.append((proto, address, int(port, 16)))
+    return found
+
+
+LOOPBACK = {"0100007F", "00000000000000000000000001000000"}  # 127.0.0.1 and ::1
+
+
+def test_no_socket_is_opened_beyond_loopback(slave, bridge):
+    leg = unique_leg("sock")
+    b = bridge()
+    with zenoh_client(b.port) as session:
+        s = shm_fmu(slave, leg, plant_mode=1, telemetry=True)
+        wait_alive(session, leg)
+        paced(s, 0.0, 0.1)
+        found = sockets_of(b.proc.pid)
+    assert found, "the bridge has sockets"
+    beyond = [f for f in found if f[1] not in LOOPBACK]
+    assert not beyond, beyond
+    assert not [f for f in found if f[0].startswith("udp")], "no UDP: multicast scouting is off"
+    assert ("tcp", "0100007F", b.port) in found
+
+
+def test_the_documented_python_subscriber_runs(slave, bridge):
+    text = (ROOT / "docs/telemetry.md").read_text()
+    code = re.search(r"<!-- example: subscriber -->\n```python\n(.*?)```", text, re.S).group(1)
+    assert 8 <= len(code.strip().splitlines()) <= 16
+    leg = unique_leg("doc")
+    b = bridge()
+    code = code.replace("7447", str(b.port))
+    example = subprocess.Popen([sys.executable, "-c", code, "5"], stdout=subprocess.PIPE, text=True)
+    time.sleep(1.0)  # let it connect
+    s = shm_fmu(slave, leg, plant_mode=1, telemetry=True)
+    paced(s, 0.0, 0.5)
+    out, _ = example.communicate(timeout=10)
+    lines = out.strip().splitlines()
+    assert len(lines) == 5 and all(f"quadleg/{leg}/telemetry seq=" in line for line in lines), out
+
+
+def test_decimation_and_batching(slave, bridge):
+    leg = unique_leg("rate")
+    b = bridge("--decimate", "10", "--batch", "5", "--flush-ms", "1000")
+    with zenoh_client(b.port) as session:
+        got = Collector(session, f"quadleg/{leg}/telemetry")
+        s = shm_fmu(slave, leg, plant_mode=1, telemetry=True)
+        wait_alive(session, leg)
+        paced(s, 0.0, 0.5)
+        time.sleep(0.2)
+    assert [r[2] for r in got.records] == list(range(0, 500, 10))
+    assert set(got.sizes) == {5 * RECORD.size}
+
+
+def test_a_bad_config_file_is_a_clear_error(tmp_path):
+    bad = tmp_path / "bad.json5"
+    bad.write_text("{ mode: 'nonsense' ")
+    r = subprocess.run([str(BRIDGE), "--config", str(bad)], capture_output=True, text=True, timeout=20)
+    assert r.returncode == 1
+    assert f"cannot use zenoh config {bad}" in r.stderr, r.stderr
