@@ -210,6 +210,7 @@ def test_the_documented_python_subscriber_runs(slave, bridge):
     text = (ROOT / "docs/telemetry.md").read_text()
     code = re.search(r"<!-- example: subscriber -->\n```python\n(.*?)```", text, re.S).group(1)
     assert 8 <= len(code.strip().splitlines()) <= 16
+    assert (ROOT / "docs/examples/subscriber.py").read_text() == code, "docs/examples/subscriber.py is the same code"
     leg = unique_leg("doc")
     b = bridge()
     code = code.replace("7447", str(b.port))
