@@ -1,132 +1,40 @@
 //! The FMU's own cost per fmi2DoStep beyond the control tick, from a Rust host calling
 //! the exported C functions, next to the bare tick it wraps.
-use std::ffi::{CString, c_void};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use quadleg::fmi2::Model;
-use quadleg::fmi2::ffi::{
-    CallbackFunctions, Component, ComponentEnvironment, FmiString, Logger, Status, ValueReference,
-};
+use quadleg::fmi2::ffi::ValueReference;
 use quadleg::model::LegController;
+use quadleg::model::host::Instance;
 use quadleg::{ClosedLoop, Config, ControllerKind};
-
-unsafe extern "C" {
-    fn fmi2Instantiate(
-        name: FmiString,
-        kind: i32,
-        guid: FmiString,
-        res: FmiString,
-        cb: *const CallbackFunctions,
-        visible: i32,
-        logging: i32,
-    ) -> Component;
-    fn fmi2FreeInstance(c: Component);
-    fn fmi2SetupExperiment(
-        c: Component,
-        tol_defined: i32,
-        tol: f64,
-        start: f64,
-        stop_defined: i32,
-        stop: f64,
-    ) -> Status;
-    fn fmi2EnterInitializationMode(c: Component) -> Status;
-    fn fmi2ExitInitializationMode(c: Component) -> Status;
-    fn fmi2DoStep(c: Component, t: f64, h: f64, no_prior: i32) -> Status;
-    fn fmi2GetReal(c: Component, vr: *const ValueReference, n: usize, v: *mut f64) -> Status;
-    fn fmi2SetInteger(c: Component, vr: *const ValueReference, n: usize, v: *const i32) -> Status;
-    fn fmi2SetString(
-        c: Component,
-        vr: *const ValueReference,
-        n: usize,
-        v: *const FmiString,
-    ) -> Status;
-}
-
-unsafe extern "C" fn silent(
-    _: ComponentEnvironment,
-    _: FmiString,
-    _: Status,
-    _: FmiString,
-    _: FmiString,
-) {
-}
+use quadleg_plant::ipc::names::LegName;
+use quadleg_plant::ipc::process::{PlantProcess, sibling_binary};
 
 /// Steps one run at a time: at most this many ticks before a fresh instance.
 const RUN: u64 = 2900;
 
-fn vr(name: &str) -> ValueReference {
-    LegController::info()
-        .variables
-        .iter()
-        .find(|v| v.name == name)
-        .expect(name)
-        .value_reference
-}
-
 /// An initialized instance; with `leg`, in plant = shm mode against that leg.
-fn instance_for(leg: Option<&str>) -> Component {
-    let cb = CallbackFunctions {
-        // SAFETY: same leading arguments; the FMU passes no variadic ones.
-        logger: Some(unsafe {
-            std::mem::transmute::<
-                unsafe extern "C" fn(ComponentEnvironment, FmiString, Status, FmiString, FmiString),
-                Logger,
-            >(silent)
-        }),
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: std::ptr::null_mut::<c_void>(),
-    };
-    let name = CString::new("bench").unwrap();
-    let guid = CString::new(LegController::info().guid()).unwrap();
-    unsafe {
-        let c = fmi2Instantiate(name.as_ptr(), 1, guid.as_ptr(), std::ptr::null(), &cb, 0, 0);
-        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), Status::Ok);
-        assert_eq!(fmi2EnterInitializationMode(c), Status::Ok);
-        if let Some(leg) = leg {
-            let leg = CString::new(leg).unwrap();
-            assert_eq!(fmi2SetInteger(c, &vr("plant"), 1, &3), Status::Ok);
-            assert_eq!(fmi2SetString(c, &vr("leg"), 1, &leg.as_ptr()), Status::Ok);
-        }
-        assert_eq!(fmi2ExitInitializationMode(c), Status::Ok);
-        c
+fn instance_for(leg: Option<&str>) -> Instance {
+    let fmu = Instance::new("bench").unwrap();
+    if let Some(leg) = leg {
+        fmu.set_integer("plant", 3).unwrap();
+        fmu.set_string("leg", leg).unwrap();
     }
+    fmu.start().unwrap()
 }
 
-fn instance() -> Component {
+fn instance() -> Instance {
     instance_for(None)
 }
 
 /// Whole 3-s runs through the C ABI, embedded and against a `quadleg-plant` process:
 /// 3 s divided by these times is the real-time factor.
 fn full_runs(c: &mut Criterion) {
-    let plant_bin = std::env::current_exe()
-        .unwrap()
-        .parent()
-        .unwrap()
-        .parent()
-        .unwrap()
-        .join("quadleg-plant");
-    let leg = format!("bench{}", std::process::id());
-    let mut plant = std::process::Command::new(&plant_bin)
-        .args(["--leg", &leg])
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap_or_else(|e| {
-            panic!(
-                "{}: {e} (build it with cargo build --release -p quadleg-plant)",
-                plant_bin.display()
-            )
-        });
-    let mut line = String::new();
-    std::io::BufRead::read_line(
-        &mut std::io::BufReader::new(plant.stderr.as_mut().unwrap()),
-        &mut line,
-    )
-    .unwrap();
+    let leg = LegName::new(&format!("bench{}", std::process::id())).unwrap();
+    let _plant = PlantProcess::start(&sibling_binary("quadleg-plant"), &[&leg])
+        .unwrap_or_else(|e| panic!("{e} (build it with cargo build --release -p quadleg-plant)"));
     let mut g = c.benchmark_group("full_run_3s_through_fmi_atj");
     g.sample_size(20);
     for (name, leg) in [("embedded", None), ("shm", Some(leg.as_str()))] {
@@ -134,23 +42,18 @@ fn full_runs(c: &mut Criterion) {
             b.iter_custom(|iters| {
                 let mut total = Duration::ZERO;
                 for _ in 0..iters {
-                    let c = instance_for(leg);
+                    let fmu = instance_for(leg);
                     let start = Instant::now();
                     for k in 0..3000 {
-                        unsafe {
-                            assert_eq!(fmi2DoStep(c, f64::from(k) * 1e-3, 1e-3, 1), Status::Ok)
-                        };
+                        fmu.do_step(f64::from(k) * 1e-3, 1e-3).unwrap();
                     }
                     total += start.elapsed();
-                    unsafe { fmi2FreeInstance(c) };
                 }
                 total
             })
         });
     }
     g.finish();
-    unsafe { libc::kill(plant.id() as i32, libc::SIGTERM) };
-    let _ = plant.wait();
 }
 
 /// Times `iters` calls of `step(k)`, in runs of at most RUN ticks from a fresh start.
@@ -212,8 +115,8 @@ fn bench(c: &mut Criterion) {
             timed(
                 iters,
                 instance,
-                |c, k| unsafe { assert_eq!(fmi2DoStep(*c, k as f64 * 1e-3, 1e-3, 1), Status::Ok) },
-                |c| unsafe { fmi2FreeInstance(c) },
+                |fmu, k| fmu.do_step(k as f64 * 1e-3, 1e-3).unwrap(),
+                drop,
             )
         })
     });
@@ -229,14 +132,11 @@ fn bench(c: &mut Criterion) {
             timed(
                 iters,
                 instance,
-                |c, k| unsafe {
-                    assert_eq!(fmi2DoStep(*c, k as f64 * 1e-3, 1e-3, 1), Status::Ok);
-                    assert_eq!(
-                        fmi2GetReal(*c, outputs.as_ptr(), outputs.len(), out.as_mut_ptr()),
-                        Status::Ok
-                    );
+                |fmu, k| {
+                    fmu.do_step(k as f64 * 1e-3, 1e-3).unwrap();
+                    fmu.get_reals(&outputs, &mut out).unwrap();
                 },
-                |c| unsafe { fmi2FreeInstance(c) },
+                drop,
             )
         })
     });

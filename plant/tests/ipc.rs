@@ -1,14 +1,15 @@
 //! The plant's side of the shared-memory contract: request handling, names, and the
 //! `quadleg-plant` process's lifecycle.
 
-use std::io::{BufRead, BufReader};
-use std::process::{Command, Stdio};
+use std::path::Path;
+use std::process::Command;
 use std::time::Duration;
 
 use iceoryx2::prelude::*;
 use quadleg_plant::ipc::client::{PlantLink, WaitPolicy};
 use quadleg_plant::ipc::names::{LegName, Services};
 use quadleg_plant::ipc::node::config;
+use quadleg_plant::ipc::process::PlantProcess;
 use quadleg_plant::ipc::server::{LegState, params_of};
 use quadleg_plant::ipc::{PROTOCOL_VERSION, PlantRequest, kind, status};
 use quadleg_plant::{Leg, Plant, PlantConfig, Vec3};
@@ -182,16 +183,8 @@ fn connecting_to_a_leg_nobody_serves_fails_at_once() {
 #[test]
 fn the_plant_process_serves_and_cleans_up_on_sigterm() {
     let leg = LegName::new(&format!("life{}", std::process::id())).unwrap();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_quadleg-plant"))
-        .args(["--leg", leg.as_str()])
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut line = String::new();
-    BufReader::new(child.stderr.as_mut().unwrap())
-        .read_line(&mut line)
-        .unwrap();
-    assert!(line.contains(&format!("serving {leg}")), "{line}");
+    let mut plant =
+        PlantProcess::start(Path::new(env!("CARGO_BIN_EXE_quadleg-plant")), &[&leg]).unwrap();
 
     let mut link = PlantLink::connect(&leg, WaitPolicy::default()).unwrap();
     link.configure(params_of(&Leg::default(), &PlantConfig::default()))
@@ -210,8 +203,7 @@ fn the_plant_process_serves_and_cleans_up_on_sigterm() {
     );
     drop(link);
 
-    unsafe { libc::kill(child.id() as i32, libc::SIGTERM) };
-    let status = child.wait().unwrap();
+    let status = plant.signal(libc::SIGTERM);
     assert!(status.success(), "{status:?}");
     let name: ServiceName = Services::of(&leg).request.as_str().try_into().unwrap();
     let exists =

@@ -152,17 +152,14 @@ def unique_leg(tag="t"):
     return f"{tag}{os.getpid()}x{next(_legs)}"
 
 
-class PlantProcess:
-    """A quadleg-plant process this test started, stopped by its PID."""
+class Process:
+    """A process this test started, ready once its first stderr line says `ready`;
+    stopped by its PID."""
 
-    def __init__(self, *legs):
-        assert PLANT.is_file(), f"{PLANT} is missing: run `cargo build --release -p quadleg-plant`"
-        self.legs = legs
-        args = [str(PLANT)] + [a for leg in legs for a in ("--leg", leg)]
+    def __init__(self, args, ready):
         self.proc = subprocess.Popen(args, stderr=subprocess.PIPE, text=True)
-        # The plant reports on stderr once its services exist.
         line = self.proc.stderr.readline()
-        assert "serving" in line, line
+        assert ready in line, line
 
     def kill(self, sig):
         self.proc.send_signal(sig)
@@ -174,6 +171,15 @@ class PlantProcess:
 
             return self.kill(signal.SIGTERM)
         return self.proc.returncode
+
+
+class PlantProcess(Process):
+    """quadleg-plant serving `legs`; it reports on stderr once its services exist."""
+
+    def __init__(self, *legs):
+        assert PLANT.is_file(), f"{PLANT} is missing: run `cargo build --release -p quadleg-plant`"
+        self.legs = legs
+        super().__init__([str(PLANT)] + [a for leg in legs for a in ("--leg", leg)], "serving")
 
 
 @pytest.fixture
@@ -198,26 +204,13 @@ def free_port():
         return sock.getsockname()[1]
 
 
-class BridgeProcess:
-    """A quadleg-bridge process this test started, on its own port, stopped by PID."""
+class BridgeProcess(Process):
+    """quadleg-bridge on its own port."""
 
     def __init__(self, *args, port=None):
         assert BRIDGE.is_file(), f"{BRIDGE} is missing: run `cargo build --release -p quadleg-bridge`"
         self.port = port or free_port()
-        self.proc = subprocess.Popen([str(BRIDGE), "--port", str(self.port), *args], stderr=subprocess.PIPE, text=True)
-        line = self.proc.stderr.readline()
-        assert "zenoh on" in line, line
-
-    def kill(self, sig):
-        self.proc.send_signal(sig)
-        return self.proc.wait(timeout=10)
-
-    def stop(self):
-        if self.proc.poll() is None:
-            import signal
-
-            return self.kill(signal.SIGTERM)
-        return self.proc.returncode
+        super().__init__([str(BRIDGE), "--port", str(self.port), *args], "zenoh on")
 
 
 @pytest.fixture

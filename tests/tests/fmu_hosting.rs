@@ -2,58 +2,10 @@
 //! read a config file from the working directory. One test in its own binary,
 //! because it changes the process's working directory.
 
-use std::ffi::{CStr, CString, c_void};
-use std::io::{BufRead, BufReader};
-use std::process::{Command, Stdio};
-
-use iceoryx2::prelude::SemanticString;
-use quadleg::fmi2::Model;
-use quadleg::fmi2::ffi::{
-    CallbackFunctions, Component, ComponentEnvironment, FmiString, Logger, Status, ValueReference,
-};
-use quadleg::model::LegController;
-
-unsafe extern "C" {
-    fn fmi2Instantiate(
-        name: FmiString,
-        kind: i32,
-        guid: FmiString,
-        res: FmiString,
-        cb: *const CallbackFunctions,
-        visible: i32,
-        logging: i32,
-    ) -> Component;
-    fn fmi2FreeInstance(c: Component);
-    fn fmi2EnterInitializationMode(c: Component) -> Status;
-    fn fmi2ExitInitializationMode(c: Component) -> Status;
-    fn fmi2DoStep(c: Component, t: f64, h: f64, no_prior: i32) -> Status;
-    fn fmi2SetInteger(c: Component, vr: *const ValueReference, n: usize, v: *const i32) -> Status;
-    fn fmi2SetString(
-        c: Component,
-        vr: *const ValueReference,
-        n: usize,
-        v: *const FmiString,
-    ) -> Status;
-}
-
-unsafe extern "C" fn print(
-    _: ComponentEnvironment,
-    _: FmiString,
-    _: Status,
-    _: FmiString,
-    m: FmiString,
-) {
-    eprintln!("FMU: {}", unsafe { CStr::from_ptr(m) }.to_string_lossy());
-}
-
-fn vr(name: &str) -> ValueReference {
-    LegController::info()
-        .variables
-        .iter()
-        .find(|v| v.name == name)
-        .expect(name)
-        .value_reference
-}
+use iceoryx2::prelude::{FilePath, SemanticString};
+use quadleg::model::host::Instance;
+use quadleg_plant::ipc::names::LegName;
+use quadleg_plant::ipc::process::{PlantProcess, sibling_binary};
 
 fn handler(signal: i32) -> libc::sighandler_t {
     let mut old: libc::sigaction = unsafe { std::mem::zeroed() };
@@ -66,24 +18,8 @@ fn handler(signal: i32) -> libc::sighandler_t {
 
 #[test]
 fn the_fmu_leaves_signals_and_the_working_directory_alone() {
-    let plant_bin = std::env::current_exe()
-        .unwrap()
-        .parent()
-        .unwrap()
-        .parent()
-        .unwrap()
-        .join("quadleg-plant");
-    let leg = format!("host{}", std::process::id());
-    let mut plant = Command::new(plant_bin)
-        .args(["--leg", &leg])
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut line = String::new();
-    BufReader::new(plant.stderr.as_mut().unwrap())
-        .read_line(&mut line)
-        .unwrap();
-    assert!(line.contains("serving"), "{line}");
+    let leg = LegName::new(&format!("host{}", std::process::id())).unwrap();
+    let mut plant = PlantProcess::start(&sibling_binary("quadleg-plant"), &[&leg]).unwrap();
 
     // A config file that, if read, would move every service under another prefix,
     // so the FMU would not find the plant.
@@ -96,46 +32,33 @@ fn the_fmu_leaves_signals_and_the_working_directory_alone() {
     .unwrap();
     std::env::set_current_dir(&dir).unwrap();
     // The file is one iceoryx2 would accept: this test would fail if the FMU read it.
-    let path = iceoryx2::prelude::FilePath::new(
+    let path = FilePath::new(
         dir.join("config/iceoryx2.toml")
             .to_str()
             .unwrap()
             .as_bytes(),
     )
     .unwrap();
-    let would_be = iceoryx2::config::Config::from_file(&path).unwrap();
-    assert_eq!(would_be.global.prefix.as_bytes(), b"bogus_");
+    assert_eq!(
+        iceoryx2::config::Config::from_file(&path)
+            .unwrap()
+            .global
+            .prefix
+            .as_bytes(),
+        b"bogus_"
+    );
 
     let before = [handler(libc::SIGINT), handler(libc::SIGTERM)];
-    let cb = CallbackFunctions {
-        logger: Some(unsafe {
-            std::mem::transmute::<
-                unsafe extern "C" fn(ComponentEnvironment, FmiString, Status, FmiString, FmiString),
-                Logger,
-            >(print)
-        }),
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: std::ptr::null_mut::<c_void>(),
-    };
-    let name = CString::new("host").unwrap();
-    let guid = CString::new(LegController::info().guid()).unwrap();
-    let leg_c = CString::new(leg.as_str()).unwrap();
-    unsafe {
-        let c = fmi2Instantiate(name.as_ptr(), 1, guid.as_ptr(), std::ptr::null(), &cb, 0, 0);
-        assert_eq!(fmi2EnterInitializationMode(c), Status::Ok);
-        assert_eq!(fmi2SetInteger(c, &vr("plant"), 1, &3), Status::Ok);
-        assert_eq!(fmi2SetString(c, &vr("leg"), 1, &leg_c.as_ptr()), Status::Ok);
-        assert_eq!(
-            fmi2ExitInitializationMode(c),
-            Status::Ok,
-            "found the plant: the cwd config was not read"
-        );
+    {
+        let fmu = Instance::new("host").unwrap();
+        fmu.set_integer("plant", 3).unwrap();
+        fmu.set_string("leg", leg.as_str()).unwrap();
+        let fmu = fmu
+            .start()
+            .expect("found the plant: the cwd config was not read");
         for k in 0..100 {
-            assert_eq!(fmi2DoStep(c, f64::from(k) * 1e-3, 1e-3, 1), Status::Ok);
+            fmu.do_step(f64::from(k) * 1e-3, 1e-3).unwrap();
         }
-        fmi2FreeInstance(c);
     }
     assert_eq!(
         [handler(libc::SIGINT), handler(libc::SIGTERM)],
@@ -144,7 +67,6 @@ fn the_fmu_leaves_signals_and_the_working_directory_alone() {
     );
     assert_eq!(before, [libc::SIG_DFL, libc::SIG_DFL]);
 
-    unsafe { libc::kill(plant.id() as i32, libc::SIGTERM) };
-    assert!(plant.wait().unwrap().success());
+    assert!(plant.signal(libc::SIGTERM).success());
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -1,122 +1,26 @@
 //! Telemetry from the FMU over iceoryx2, read by a subscriber in this process, with
 //! the plant in its own `quadleg-plant` process.
 
-use std::ffi::{CStr, CString, c_void};
-use std::io::{BufRead, BufReader};
-use std::path::PathBuf;
-use std::process::{Child, Command, Stdio};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
 use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
 
 use iceoryx2::prelude::*;
-use quadleg::fmi2::Model;
-use quadleg::fmi2::ffi::{
-    CallbackFunctions, Component, ComponentEnvironment, FmiString, Logger, Status, ValueReference,
-};
-use quadleg::model::LegController;
+use quadleg::model::host::{Instance, vr};
+use quadleg_plant::ipc::Telemetry;
 use quadleg_plant::ipc::names::LegName;
 use quadleg_plant::ipc::node::node;
+use quadleg_plant::ipc::process::{PlantProcess, sibling_binary};
 use quadleg_plant::ipc::telemetry::open_service;
 
-unsafe extern "C" {
-    fn fmi2Instantiate(
-        name: FmiString,
-        kind: i32,
-        guid: FmiString,
-        res: FmiString,
-        cb: *const CallbackFunctions,
-        visible: i32,
-        logging: i32,
-    ) -> Component;
-    fn fmi2FreeInstance(c: Component);
-    fn fmi2SetupExperiment(
-        c: Component,
-        tol_defined: i32,
-        tol: f64,
-        start: f64,
-        stop_defined: i32,
-        stop: f64,
-    ) -> Status;
-    fn fmi2EnterInitializationMode(c: Component) -> Status;
-    fn fmi2ExitInitializationMode(c: Component) -> Status;
-    fn fmi2DoStep(c: Component, t: f64, h: f64, no_prior: i32) -> Status;
-    fn fmi2GetReal(c: Component, vr: *const ValueReference, n: usize, v: *mut f64) -> Status;
-    fn fmi2SetInteger(c: Component, vr: *const ValueReference, n: usize, v: *const i32) -> Status;
-    fn fmi2SetBoolean(c: Component, vr: *const ValueReference, n: usize, v: *const i32) -> Status;
-    fn fmi2SetString(
-        c: Component,
-        vr: *const ValueReference,
-        n: usize,
-        v: *const FmiString,
-    ) -> Status;
-}
-
-unsafe extern "C" fn print(
-    _: ComponentEnvironment,
-    _: FmiString,
-    _: Status,
-    _: FmiString,
-    m: FmiString,
-) {
-    eprintln!("FMU: {}", unsafe { CStr::from_ptr(m) }.to_string_lossy());
-}
-
-fn vr(name: &str) -> ValueReference {
-    LegController::info()
-        .variables
-        .iter()
-        .find(|v| v.name == name)
-        .expect(name)
-        .value_reference
-}
-
 fn unique_leg(tag: &str) -> LegName {
-    static N: std::sync::atomic::AtomicU32 = std::sync::atomic::AtomicU32::new(0);
+    static N: AtomicU32 = AtomicU32::new(0);
     LegName::new(&format!(
         "{tag}{}x{}",
         std::process::id(),
         N.fetch_add(1, Ordering::Relaxed)
     ))
     .unwrap()
-}
-
-/// `quadleg-plant`, built next to this test binary by `cargo test --workspace`.
-fn plant_binary() -> PathBuf {
-    let exe = std::env::current_exe().unwrap();
-    let dir = exe.parent().and_then(|d| d.parent()).unwrap();
-    let bin = dir.join("quadleg-plant");
-    assert!(
-        bin.is_file(),
-        "{} is missing: build it with `cargo build -p quadleg-plant`",
-        bin.display()
-    );
-    bin
-}
-
-/// A plant process this test started; stopped by its PID.
-struct PlantProcess(Child);
-
-impl PlantProcess {
-    fn start(leg: &LegName) -> Self {
-        let mut child = Command::new(plant_binary())
-            .args(["--leg", leg.as_str()])
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        let mut line = String::new();
-        BufReader::new(child.stderr.as_mut().unwrap())
-            .read_line(&mut line)
-            .unwrap();
-        assert!(line.contains("serving"), "{line}");
-        Self(child)
-    }
-}
-
-impl Drop for PlantProcess {
-    fn drop(&mut self) {
-        unsafe { libc::kill(self.0.id() as i32, libc::SIGTERM) };
-        let _ = self.0.wait();
-    }
 }
 
 const OUTPUTS: [&str; 10] = [
@@ -132,8 +36,8 @@ const OUTPUTS: [&str; 10] = [
     "energy",
 ];
 
-/// Runs `steps` 1-ms steps, paced at real time when `paced`; returns the outputs
-/// after each. `before_free` runs while the FMU's publisher still exists.
+/// Runs `steps` 1-ms steps of ATJ, paced at real time when `paced`; returns the
+/// outputs after each. `before_free` runs while the FMU's publisher still exists.
 fn run_fmu(
     leg: &LegName,
     plant: i32,
@@ -142,63 +46,32 @@ fn run_fmu(
     paced: bool,
     before_free: &mut dyn FnMut(),
 ) -> Vec<[f64; 10]> {
-    let cb = CallbackFunctions {
-        logger: Some(unsafe {
-            std::mem::transmute::<
-                unsafe extern "C" fn(ComponentEnvironment, FmiString, Status, FmiString, FmiString),
-                Logger,
-            >(print)
-        }),
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: std::ptr::null_mut::<c_void>(),
-    };
-    let name = CString::new("telemetry-test").unwrap();
-    let guid = CString::new(LegController::info().guid()).unwrap();
-    let leg_c = CString::new(leg.as_str()).unwrap();
-    let vrs: Vec<ValueReference> = OUTPUTS.iter().map(|n| vr(n)).collect();
-    let mut rows = Vec::new();
-    unsafe {
-        let c = fmi2Instantiate(name.as_ptr(), 1, guid.as_ptr(), std::ptr::null(), &cb, 0, 0);
-        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), Status::Ok);
-        assert_eq!(fmi2EnterInitializationMode(c), Status::Ok);
-        assert_eq!(
-            fmi2SetInteger(
-                c,
-                [vr("plant"), vr("controller")].as_ptr(),
-                2,
-                [plant, 3].as_ptr()
-            ),
-            Status::Ok
-        );
-        assert_eq!(fmi2SetString(c, &vr("leg"), 1, &leg_c.as_ptr()), Status::Ok);
-        assert_eq!(
-            fmi2SetBoolean(c, &vr("telemetry"), 1, &i32::from(telemetry)),
-            Status::Ok
-        );
-        assert_eq!(fmi2ExitInitializationMode(c), Status::Ok);
-        let start = std::time::Instant::now();
-        for k in 0..steps {
+    let fmu = Instance::new("telemetry-test").unwrap();
+    fmu.set_integer("plant", plant).unwrap();
+    fmu.set_string("leg", leg.as_str()).unwrap();
+    fmu.set_boolean("telemetry", telemetry).unwrap();
+    let fmu = fmu.start().unwrap();
+    let vrs = OUTPUTS.map(vr);
+    let start = Instant::now();
+    let rows = (0..steps)
+        .map(|k| {
             if paced {
-                let due = start + std::time::Duration::from_millis(u64::from(k));
-                std::thread::sleep(due.saturating_duration_since(std::time::Instant::now()));
+                std::thread::sleep(
+                    (start + Duration::from_millis(u64::from(k)))
+                        .saturating_duration_since(Instant::now()),
+                );
             }
-            assert_eq!(fmi2DoStep(c, f64::from(k) * 1e-3, 1e-3, 1), Status::Ok);
+            fmu.do_step(f64::from(k) * 1e-3, 1e-3).unwrap();
             let mut out = [0.0; 10];
-            assert_eq!(
-                fmi2GetReal(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()),
-                Status::Ok
-            );
-            rows.push(out);
-        }
-        before_free();
-        fmi2FreeInstance(c);
-    }
+            fmu.get_reals(&vrs, &mut out).unwrap();
+            out
+        })
+        .collect();
+    before_free();
     rows
 }
 
-fn as_row(t: &quadleg_plant::ipc::Telemetry) -> [f64; 10] {
+fn as_row(t: &Telemetry) -> [f64; 10] {
     [
         t.q[0],
         t.q[1],
@@ -216,10 +89,12 @@ fn as_row(t: &quadleg_plant::ipc::Telemetry) -> [f64; 10] {
 #[test]
 fn every_tick_arrives_in_order_with_the_fmus_values() {
     let leg = unique_leg("tel");
-    let _plant = PlantProcess::start(&leg);
-    let done = Arc::new(AtomicBool::new(false));
+    let _plant = PlantProcess::start(&sibling_binary("quadleg-plant"), &[&leg]).unwrap();
+    let (done, ready) = (
+        Arc::new(AtomicBool::new(false)),
+        Arc::new(AtomicBool::new(false)),
+    );
     let received = Arc::new(Mutex::new(Vec::new()));
-    let ready = Arc::new(AtomicBool::new(false));
     let reader = {
         let (leg, done, received, ready) =
             (leg.clone(), done.clone(), received.clone(), ready.clone());
@@ -254,10 +129,11 @@ fn every_tick_arrives_in_order_with_the_fmus_values() {
     let got = received.lock().unwrap();
     assert_eq!(got.len(), 3000, "one sample per tick");
     for (i, (t, row)) in got.iter().zip(&rows).enumerate() {
-        assert_eq!(t.seq, i as u64, "no gaps");
-        assert_eq!(t.tick, i as u64 + 1);
-        assert_eq!(t.version, quadleg_plant::ipc::PROTOCOL_VERSION);
-        assert_eq!(t.controller, 3);
+        assert_eq!((t.seq, t.tick), (i as u64, i as u64 + 1), "no gaps");
+        assert_eq!(
+            (t.version, t.controller),
+            (quadleg_plant::ipc::PROTOCOL_VERSION, 3)
+        );
         assert_eq!(
             &as_row(t),
             row,

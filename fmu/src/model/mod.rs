@@ -5,6 +5,7 @@
 //! the FMU reproduces the study's numbers bit for bit.
 
 pub mod docs;
+pub mod host;
 pub mod links;
 pub mod variables;
 

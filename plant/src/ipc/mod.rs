@@ -10,6 +10,7 @@
 pub mod client;
 pub mod names;
 pub mod node;
+pub mod process;
 pub mod server;
 pub mod telemetry;
 
