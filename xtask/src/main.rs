@@ -79,6 +79,7 @@ fn test() -> Result {
     ]))?;
     run(cargo().args(["test", "--workspace", "--release"]))?;
     let fmu = fmu()?;
+    processes(false)?;
     let python = venv()?;
     let target = fmu
         .parent()
@@ -100,15 +101,43 @@ fn test() -> Result {
         .env(
             "QUADLEG_PLANT",
             target.join("release").join("quadleg-plant"),
+        )
+        .env(
+            "QUADLEG_BRIDGE",
+            target.join("release").join("quadleg-bridge"),
         ))
+}
+
+/// Builds the `quadleg-plant` and `quadleg-bridge` binaries the Python tests start,
+/// and with `examples` the bridge's load generator for the benchmarks.
+fn processes(examples: bool) -> Result {
+    let mut cmd = cargo();
+    cmd.args([
+        "build",
+        "--release",
+        "--package",
+        "quadleg-plant",
+        "--package",
+        "quadleg-bridge",
+        "--bins",
+    ]);
+    if examples {
+        cmd.arg("--examples");
+    }
+    run(&mut cmd)
 }
 
 fn bench() -> Result {
     run(cargo().args(["bench", "--workspace"]))?;
     let fmu = fmu()?;
-    run(Command::new(venv()?)
+    processes(true)?;
+    let python = venv()?;
+    run(Command::new(&python)
         .arg("tests/python/bench_fmpy.py")
         .arg(&fmu)
+        .current_dir(root()))?;
+    run(Command::new(&python)
+        .arg("tests/python/bench_bridge.py")
         .current_dir(root()))
 }
 

@@ -341,10 +341,7 @@ impl Model for LegController {
                             Ok(())
                         }),
                     };
-                    let done = done.map_err(|e| {
-                        // The remote plant's state is unknown after a failure.
-                        e.to_string()
-                    })?;
+                    let done = done.map_err(|e| e.to_string())?;
                     *last = Command {
                         tau: done.tau,
                         kp: done.kp,
