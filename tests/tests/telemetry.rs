@@ -166,3 +166,25 @@ fn a_subscriber_that_never_reads_changes_nothing() {
     // The subscriber kept only the newest samples; the rest were overwritten, not waited for.
     assert_eq!(kept, (984..1000).collect::<Vec<u64>>());
 }
+
+#[test]
+fn a_reader_that_joins_late_gets_the_samples_it_missed() {
+    // As the bridge does: it discovers a leg up to 100 ms after its run began.
+    let leg = unique_leg("late");
+    let fmu = Instance::new("late").unwrap();
+    fmu.set_boolean("telemetry", true).unwrap();
+    fmu.set_string("leg", leg.as_str()).unwrap();
+    let fmu = fmu.start().unwrap();
+    for k in 0..100 {
+        fmu.do_step(f64::from(k) * 1e-3, 1e-3).unwrap();
+    }
+    let node = node::<ipc::Service>("late-reader").unwrap();
+    let service = open_service(&node, &leg).unwrap();
+    let late = service.subscriber_builder().create().unwrap();
+    fmu.do_step(0.1, 1e-3).unwrap(); // history is delivered with the next sample
+    let mut seqs = Vec::new();
+    while let Some(s) = late.receive().unwrap() {
+        seqs.push(s.seq);
+    }
+    assert_eq!(seqs, (0..=100).collect::<Vec<u64>>());
+}

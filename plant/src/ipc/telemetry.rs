@@ -27,6 +27,9 @@ pub fn open_service<T: Service>(
         .publish_subscribe::<Telemetry>()
         .enable_safe_overflow(true)
         .subscriber_max_buffer_size(SUBSCRIBER_BUFFER)
+        // A reader that joins late (the bridge discovers legs every 100 ms) first
+        // gets the newest samples it missed, up to a full buffer.
+        .history_size(SUBSCRIBER_BUFFER)
         .max_subscribers(MAX_SUBSCRIBERS)
         .max_publishers(MAX_PUBLISHERS)
         .max_nodes(MAX_NODES)
