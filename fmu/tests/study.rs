@@ -20,6 +20,18 @@ fn quadleg(args: &[&str]) -> std::process::Output {
         .unwrap()
 }
 
+/// `quadleg study --quiet --out OUT --scenario SCENARIO`.
+fn study(out: &Path, scenario: &Path) -> std::process::Output {
+    quadleg(&[
+        "study",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+        "--scenario",
+        scenario.to_str().unwrap(),
+    ])
+}
+
 /// A small scenario: two deviations and three masses, 0.5 s each.
 const SMALL: &str = r#"
 controllers = ["SMC", "TJ", "ATJ"]
@@ -53,14 +65,7 @@ fn study_smoke_test_writes_every_file() {
     let scenario = dir.join("small.toml");
     fs::write(&scenario, SMALL).unwrap();
     let out = dir.join("results");
-    let o = quadleg(&[
-        "study",
-        "--quiet",
-        "--out",
-        out.to_str().unwrap(),
-        "--scenario",
-        scenario.to_str().unwrap(),
-    ]);
+    let o = study(&out, &scenario);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 
     let summary: serde_json::Value =
@@ -123,14 +128,7 @@ fn study_smoke_test_writes_every_file() {
     );
 
     // Running again replaces the earlier study and leaves no staging directory.
-    let o = quadleg(&[
-        "study",
-        "--quiet",
-        "--out",
-        out.to_str().unwrap(),
-        "--scenario",
-        scenario.to_str().unwrap(),
-    ]);
+    let o = study(&out, &scenario);
     assert!(o.status.success());
     let leftovers: Vec<_> = fs::read_dir(&dir)
         .unwrap()
@@ -170,14 +168,7 @@ fn fails_with(name: &str, scenario: &str) -> String {
     let file = dir.join("bad.toml");
     fs::write(&file, scenario).unwrap();
     let out = dir.join("results");
-    let o = quadleg(&[
-        "study",
-        "--quiet",
-        "--out",
-        out.to_str().unwrap(),
-        "--scenario",
-        file.to_str().unwrap(),
-    ]);
+    let o = study(&out, &file);
     let stderr = String::from_utf8_lossy(&o.stderr).into_owned();
     assert!(!o.status.success(), "{name} must fail");
     assert!(stderr.starts_with("quadleg: error: "), "{stderr}");
@@ -284,14 +275,7 @@ fn a_foreign_directory_is_never_replaced() {
     fs::write(&keep, "mine").unwrap();
     let scenario = dir.join("small.toml");
     fs::write(&scenario, SMALL).unwrap();
-    let o = quadleg(&[
-        "study",
-        "--quiet",
-        "--out",
-        dir.to_str().unwrap(),
-        "--scenario",
-        scenario.to_str().unwrap(),
-    ]);
+    let o = study(&dir, &scenario);
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("does not hold a previous study"));
     assert_eq!(fs::read_to_string(&keep).unwrap(), "mine");
