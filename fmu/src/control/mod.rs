@@ -49,6 +49,21 @@ pub enum ControllerKind {
 impl ControllerKind {
     pub const ALL: [Self; 3] = [Self::SMC, Self::TJ, Self::ATJ];
 
+    /// The number that stands for the controller in the FMU's `controller`
+    /// enumeration and in telemetry: SMC = 1, TJ = 2, ATJ = 3.
+    pub fn code(self) -> i32 {
+        match self {
+            Self::SMC => 1,
+            Self::TJ => 2,
+            Self::ATJ => 3,
+        }
+    }
+
+    /// The controller with [`Self::code`] `code`.
+    pub fn from_code(code: i32) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.code() == code)
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             Self::SMC => "SMC",

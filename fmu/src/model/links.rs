@@ -103,11 +103,7 @@ impl Links {
         };
         let s = &view.sample;
         let sample = Telemetry {
-            controller: match controller {
-                ControllerKind::SMC => 1,
-                ControllerKind::TJ => 2,
-                ControllerKind::ATJ => 3,
-            },
+            controller: controller.code() as u32,
             tick: s.k,
             t: s.t,
             q: s.q.into(),

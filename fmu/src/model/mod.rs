@@ -388,11 +388,7 @@ impl Model for LegController {
     fn get_integer(&mut self, var: &Variable) -> ModelResult<i32> {
         Ok(match entry(var).binding {
             Binding::Substeps => self.config.plant.substeps as i32,
-            Binding::Controller => match self.controller {
-                ControllerKind::SMC => 1,
-                ControllerKind::TJ => 2,
-                ControllerKind::ATJ => 3,
-            },
+            Binding::Controller => self.controller.code(),
             Binding::Plant => self.plant as i32,
             _ => unreachable!("not Integer"),
         })
@@ -409,16 +405,9 @@ impl Model for LegController {
                     })?;
             }
             Binding::Controller => {
-                self.controller = match value {
-                    1 => ControllerKind::SMC,
-                    2 => ControllerKind::TJ,
-                    3 => ControllerKind::ATJ,
-                    _ => {
-                        return Err(format!(
-                            "{value} is not a controller: SMC = 1, TJ = 2, ATJ = 3"
-                        ));
-                    }
-                }
+                self.controller = ControllerKind::from_code(value).ok_or_else(|| {
+                    format!("{value} is not a controller: SMC = 1, TJ = 2, ATJ = 3")
+                })?;
             }
             Binding::Plant => {
                 self.plant = match value {

@@ -12,6 +12,7 @@ use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
 use iceoryx2::service::builder::publish_subscribe::PublishSubscribeOpenError;
+use iceoryx2::service::port_factory::publish_subscribe::PortFactory;
 
 use super::names::{LegName, Services};
 use super::node::{node, service_name};
@@ -66,34 +67,30 @@ fn no_plant(leg: &LegName, service: &str) -> String {
     )
 }
 
+/// Opens a publish-subscribe service that only the plant creates.
+fn open_pubsub<T: core::fmt::Debug + ZeroCopySend>(
+    node: &Node<S>,
+    leg: &LegName,
+    name: &str,
+) -> Result<PortFactory<S, T, ()>, String> {
+    match node
+        .service_builder(&service_name(name)?)
+        .publish_subscribe::<T>()
+        .open()
+    {
+        Ok(f) => Ok(f),
+        Err(PublishSubscribeOpenError::DoesNotExist) => Err(no_plant(leg, name)),
+        Err(e) => Err(format!("cannot open {name}: {e:?}")),
+    }
+}
+
 impl PlantLink {
     /// Opens the leg's services, which only a plant creates: fails at once if none runs.
     pub fn connect(leg: &LegName, wait: WaitPolicy) -> Result<Self, String> {
         let names = Services::of(leg);
         let node = node::<S>(&format!("quadleg-controller-{leg}"))?;
-        let open_pubsub = |name: &str| -> Result<_, String> {
-            match node
-                .service_builder(&service_name(name)?)
-                .publish_subscribe::<PlantRequest>()
-                .open()
-            {
-                Ok(f) => Ok(f),
-                Err(PublishSubscribeOpenError::DoesNotExist) => Err(no_plant(leg, name)),
-                Err(e) => Err(format!("cannot open {name}: {e:?}")),
-            }
-        };
-        let request_service = open_pubsub(&names.request)?;
-        let response_service = match node
-            .service_builder(&service_name(&names.response)?)
-            .publish_subscribe::<PlantResponse>()
-            .open()
-        {
-            Ok(f) => f,
-            Err(PublishSubscribeOpenError::DoesNotExist) => {
-                return Err(no_plant(leg, &names.response));
-            }
-            Err(e) => return Err(format!("cannot open {}: {e:?}", names.response)),
-        };
+        let request_service = open_pubsub::<PlantRequest>(&node, leg, &names.request)?;
+        let response_service = open_pubsub::<PlantResponse>(&node, leg, &names.response)?;
         let open_event = |name: &str| {
             node.service_builder(&service_name(name)?)
                 .event()
