@@ -71,6 +71,8 @@ fn discover(config: &Config) -> Result<Vec<LegName>, String> {
             details.messaging_pattern(),
         ) {
             let ty = ps.message_type_details().payload.type_name().to_string();
+            // SAFETY: type_name only reads a static string; it is unsafe because an
+            // implementer could lie about layouts, which the derive does not.
             if ty == unsafe { <Telemetry as ZeroCopySend>::type_name() } {
                 legs.push(leg);
             }
@@ -95,7 +97,10 @@ fn run(cli: &Cli) -> Result<(), String> {
         signal_hook::flag::register(signal, Arc::clone(&stop))
             .map_err(|e| format!("signal {signal}: {e}"))?;
     }
-    let node = node::node::<ipc::Service>(&format!("quadleg-bridge-{}", std::process::id()))?;
+    let node = node::node::<ipc::Service>(
+        &format!("quadleg-bridge-{}", std::process::id()),
+        node::Role::Owner,
+    )?;
     let rate = Rate {
         decimate: cli.decimate,
         batch: cli.batch as usize,

@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 
 use iceoryx2::prelude::*;
 use quadleg_plant::ipc::client::{PlantLink, WaitPolicy};
-use quadleg_plant::ipc::node::{node, quiet_logs};
+use quadleg_plant::ipc::node::{Role, node, quiet_logs};
 use quadleg_plant::ipc::server::params_of;
 use quadleg_plant::ipc::{LegName, PlantRequest, PlantResponse};
 use quadleg_plant::{Leg, PlantConfig};
@@ -28,7 +28,7 @@ fn names(tag: &str) -> (String, String) {
 /// The far side of the bare patterns: answer every request until told to stop.
 fn echo(role: &str) -> Result<(), String> {
     let (pattern, tag) = role.split_once(':').ok_or("bad role")?;
-    let node = node::<ipc::Service>("quadleg-bench-echo")?;
+    let node = node::<ipc::Service>("quadleg-bench-echo", Role::Owner)?;
     let (ping, pong) = names(tag);
     let deadline = Instant::now() + Duration::from_secs(120);
     match pattern {
@@ -116,7 +116,7 @@ fn us(d: Duration) -> f64 {
 }
 
 fn bench_pubsub(tag: &str) -> Vec<Duration> {
-    let node = node::<ipc::Service>("quadleg-bench-client").unwrap();
+    let node = node::<ipc::Service>("quadleg-bench-client", Role::Guest).unwrap();
     let (ping, pong) = names(tag);
     let tx = node
         .service_builder(&ping.as_str().try_into().unwrap())
@@ -170,7 +170,7 @@ fn bench_pubsub(tag: &str) -> Vec<Duration> {
 }
 
 fn bench_reqresp(tag: &str) -> Vec<Duration> {
-    let node = node::<ipc::Service>("quadleg-bench-client").unwrap();
+    let node = node::<ipc::Service>("quadleg-bench-client", Role::Guest).unwrap();
     let (ping, _) = names(tag);
     let rr = node
         .service_builder(&ping.as_str().try_into().unwrap())
@@ -273,6 +273,7 @@ fn bench_link(tag: &str) -> (Vec<Duration>, Vec<Duration>) {
         }
     }
     drop(link);
+    // SAFETY: kill only sends a signal, to the child this function started.
     unsafe { libc::kill(plant.id() as i32, libc::SIGTERM) };
     let _ = plant.wait();
     (resets, steps)

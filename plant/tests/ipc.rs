@@ -8,7 +8,7 @@ use std::time::Duration;
 use iceoryx2::prelude::*;
 use quadleg_plant::ipc::client::{PlantLink, WaitPolicy};
 use quadleg_plant::ipc::names::{LegName, Services};
-use quadleg_plant::ipc::node::config;
+use quadleg_plant::ipc::node::{Role, config};
 use quadleg_plant::ipc::process::PlantProcess;
 use quadleg_plant::ipc::server::{LegState, params_of};
 use quadleg_plant::ipc::{PROTOCOL_VERSION, PlantRequest, kind, status};
@@ -206,8 +206,12 @@ fn the_plant_process_serves_and_cleans_up_on_sigterm() {
     let status = plant.signal(libc::SIGTERM);
     assert!(status.success(), "{status:?}");
     let name: ServiceName = Services::of(&leg).request.as_str().try_into().unwrap();
-    let exists =
-        ipc::Service::does_exist(&name, &config(), MessagingPattern::PublishSubscribe).unwrap();
+    let exists = ipc::Service::does_exist(
+        &name,
+        &config(Role::Guest),
+        MessagingPattern::PublishSubscribe,
+    )
+    .unwrap();
     assert!(!exists, "the plant removed its services on exit");
 }
 
@@ -286,12 +290,15 @@ fn message_layouts_are_the_documented_ones() {
     );
     use iceoryx2::prelude::ZeroCopySend;
     assert_eq!(
+        // SAFETY: type_name only reads the static name the derive wrote.
         unsafe { PlantRequest::type_name() },
         "quadleg::PlantRequest.v1"
     );
     assert_eq!(
+        // SAFETY: type_name only reads the static name the derive wrote.
         unsafe { PlantResponse::type_name() },
         "quadleg::PlantResponse.v1"
     );
+    // SAFETY: type_name only reads the static name the derive wrote.
     assert_eq!(unsafe { Telemetry::type_name() }, "quadleg::Telemetry.v1");
 }

@@ -9,7 +9,7 @@ use iceoryx2::prelude::*;
 use quadleg::model::host::{Instance, vr};
 use quadleg_plant::ipc::Telemetry;
 use quadleg_plant::ipc::names::LegName;
-use quadleg_plant::ipc::node::node;
+use quadleg_plant::ipc::node::{Role, node};
 use quadleg_plant::ipc::process::{PlantProcess, sibling_binary};
 use quadleg_plant::ipc::telemetry::open_service;
 
@@ -99,7 +99,7 @@ fn every_tick_arrives_in_order_with_the_fmus_values() {
         let (leg, done, received, ready) =
             (leg.clone(), done.clone(), received.clone(), ready.clone());
         std::thread::spawn(move || {
-            let node = node::<ipc::Service>("telemetry-reader").unwrap();
+            let node = node::<ipc::Service>("telemetry-reader", Role::Guest).unwrap();
             let service = open_service(&node, &leg).unwrap();
             let sub = service
                 .subscriber_builder()
@@ -145,7 +145,7 @@ fn every_tick_arrives_in_order_with_the_fmus_values() {
 #[test]
 fn a_subscriber_that_never_reads_changes_nothing() {
     let leg = unique_leg("slow");
-    let node = node::<ipc::Service>("stuck-reader").unwrap();
+    let node = node::<ipc::Service>("stuck-reader", Role::Guest).unwrap();
     let service = open_service(&node, &leg).unwrap();
     let stuck = service
         .subscriber_builder()
@@ -178,7 +178,7 @@ fn a_reader_that_joins_late_gets_the_samples_it_missed() {
     for k in 0..100 {
         fmu.do_step(f64::from(k) * 1e-3, 1e-3).unwrap();
     }
-    let node = node::<ipc::Service>("late-reader").unwrap();
+    let node = node::<ipc::Service>("late-reader", Role::Guest).unwrap();
     let service = open_service(&node, &leg).unwrap();
     let late = service.subscriber_builder().create().unwrap();
     fmu.do_step(0.1, 1e-3).unwrap(); // history is delivered with the next sample

@@ -47,7 +47,10 @@ fn run(cli: &Cli) -> Result<(), String> {
         signal_hook::flag::register(signal, Arc::clone(&stop))
             .map_err(|e| format!("cannot handle signal {signal}: {e}"))?;
     }
-    let node = node::node::<ipc::Service>(&format!("quadleg-plant-{}", std::process::id()))?;
+    let node = node::node::<ipc::Service>(
+        &format!("quadleg-plant-{}", std::process::id()),
+        node::Role::Owner,
+    )?;
     let names: Vec<&str> = legs.iter().map(LegName::as_str).collect();
     server::serve(&node, &legs, &stop, || {
         // Tests and scripts wait for this line: the services exist from here on.

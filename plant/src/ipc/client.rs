@@ -15,7 +15,7 @@ use iceoryx2::service::builder::publish_subscribe::PublishSubscribeOpenError;
 use iceoryx2::service::port_factory::publish_subscribe::PortFactory;
 
 use super::names::{LegName, Services};
-use super::node::{node, service_name};
+use super::node::{Role, node, service_name};
 use super::server::IDLE_SPIN;
 use super::{PROTOCOL_VERSION, PlantParams, PlantRequest, PlantResponse, flags, kind, status};
 
@@ -88,7 +88,7 @@ impl PlantLink {
     /// Opens the leg's services, which only a plant creates: fails at once if none runs.
     pub fn connect(leg: &LegName, wait: WaitPolicy) -> Result<Self, String> {
         let names = Services::of(leg);
-        let node = node::<S>(&format!("quadleg-controller-{leg}"))?;
+        let node = node::<S>(&format!("quadleg-controller-{leg}"), Role::Guest)?;
         let request_service = open_pubsub::<PlantRequest>(&node, leg, &names.request)?;
         let response_service = open_pubsub::<PlantResponse>(&node, leg, &names.response)?;
         let open_event = |name: &str| {

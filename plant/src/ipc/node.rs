@@ -4,22 +4,44 @@
 
 use iceoryx2::prelude::*;
 
-/// The iceoryx2 configuration all quadleg processes share: iceoryx2's defaults
-/// (root `/tmp/iceoryx2/`, prefix `iox2_`), built without reading any file.
-pub fn config() -> Config {
-    Config::default()
+/// Who may clean up after dead nodes.
+///
+/// iceoryx2 tells a dead node from a live one by a file lock, and POSIX locks are
+/// per process: a node that another copy of iceoryx2 created in the *same* process
+/// (a Python host with the `iceoryx2` bindings, a runner that loads the FMU) looks
+/// dead, and cleaning it up destroys that host's ports. So only processes of their
+/// own clean up.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Role {
+    /// A process of its own (the plant, the bridge): removes dead nodes' resources
+    /// when it creates a node, opens a service or drops a node.
+    Owner,
+    /// A library inside a host's process (the FMU): never touches any other node.
+    Guest,
 }
 
-/// A node named `name` on the shared configuration, leaving signals to the host.
+/// The iceoryx2 configuration all quadleg processes share: iceoryx2's defaults
+/// (root `/tmp/iceoryx2/`, prefix `iox2_`), built without reading any file, with
+/// dead-node cleanup only for an [`Role::Owner`].
+pub fn config(role: Role) -> Config {
+    let mut config = Config::default();
+    let cleanup = role == Role::Owner;
+    config.global.node.cleanup_dead_nodes_on_creation = cleanup;
+    config.global.node.cleanup_dead_nodes_on_destruction = cleanup;
+    config.global.service.cleanup_dead_nodes_on_open = cleanup;
+    config
+}
+
+/// A node named `name`, leaving signals to the host.
 ///
-/// Creating it also removes the resources of dead nodes (a SIGKILLed plant, say).
-pub fn node<S: Service>(name: &str) -> Result<Node<S>, String> {
+/// An owner's node also removes the resources of dead nodes (a SIGKILLed plant, say).
+pub fn node<S: Service>(name: &str, role: Role) -> Result<Node<S>, String> {
     let name: NodeName = name
         .try_into()
         .map_err(|e| format!("invalid iceoryx2 node name `{name}`: {e:?}"))?;
     NodeBuilder::new()
         .name(&name)
-        .config(&config())
+        .config(&config(role))
         .signal_handling_mode(SignalHandlingMode::Disabled)
         .create::<S>()
         .map_err(|e| format!("cannot create an iceoryx2 node: {e:?}"))

@@ -5,7 +5,7 @@ use iceoryx2::port::publisher::Publisher;
 use iceoryx2::prelude::*;
 
 use super::names::{LegName, Services};
-use super::node::{node, service_name};
+use super::node::{Role, node, service_name};
 use super::{PROTOCOL_VERSION, Telemetry};
 
 type S = ipc_threadsafe::Service;
@@ -46,7 +46,7 @@ pub struct TelemetryPublisher {
 
 impl TelemetryPublisher {
     pub fn new(leg: &LegName) -> Result<Self, String> {
-        let node = node::<S>(&format!("quadleg-telemetry-{leg}"))?;
+        let node = node::<S>(&format!("quadleg-telemetry-{leg}"), Role::Guest)?;
         let service = open_service(&node, leg)?;
         let publisher = service
             .publisher_builder()
