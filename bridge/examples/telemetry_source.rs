@@ -21,6 +21,7 @@ fn monotonic() -> f64 {
         tv_sec: 0,
         tv_nsec: 0,
     };
+    // SAFETY: a valid out-pointer to one timespec.
     unsafe { libc::clock_gettime(libc::CLOCK_MONOTONIC, &mut ts) };
     ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
 }

@@ -4,11 +4,11 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use quadleg::fmi2::Model;
-use quadleg::fmi2::ffi::ValueReference;
 use quadleg::model::LegController;
 use quadleg::model::host::Instance;
 use quadleg::{ClosedLoop, Config, ControllerKind};
+use quadleg_fmi::ffi::ValueReference;
+use quadleg_fmi::{Causality, Log, Model, Value};
 use quadleg_plant::ipc::names::LegName;
 use quadleg_plant::ipc::process::{PlantProcess, sibling_binary};
 
@@ -102,10 +102,13 @@ fn bench(c: &mut Criterion) {
                 iters,
                 || {
                     let mut m = LegController::new();
-                    m.exit_initialization().unwrap();
+                    m.exit_initialization(&mut Log::default()).unwrap();
                     m
                 },
-                |m, k| m.do_step(k as f64 * 1e-3, 1e-3).unwrap(),
+                |m, k| {
+                    m.do_step(k as f64 * 1e-3, 1e-3, &mut Log::default())
+                        .unwrap()
+                },
                 drop,
             )
         })
@@ -123,7 +126,7 @@ fn bench(c: &mut Criterion) {
     let outputs: Vec<ValueReference> = LegController::info()
         .variables
         .iter()
-        .filter(|v| v.causality == quadleg::fmi2::description::Causality::Output)
+        .filter(|v| v.causality == Causality::Output && matches!(v.value, Value::Real(..)))
         .map(|v| v.value_reference)
         .collect();
     g.bench_function("fmi2DoStep_and_GetReal_all_outputs", |b| {

@@ -5,7 +5,6 @@
 pub mod config;
 pub mod control;
 mod error;
-pub mod fmi2;
 pub mod metrics;
 pub mod model;
 pub mod path;

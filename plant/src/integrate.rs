@@ -59,6 +59,11 @@ pub struct PlantConfig {
     pub mass_uncertainty: f64,
 }
 
+impl PlantConfig {
+    /// The most RK4 substeps per control period: it bounds the work of one tick.
+    pub const MAX_SUBSTEPS: u32 = 100;
+}
+
 impl Default for PlantConfig {
     fn default() -> Self {
         Self {
@@ -70,11 +75,11 @@ impl Default for PlantConfig {
 
 impl PlantConfig {
     pub fn validate(&self) -> Result<(), Error> {
-        if self.substeps == 0 {
+        if !(1..=Self::MAX_SUBSTEPS).contains(&self.substeps) {
             return Err(Error::InvalidParameter {
                 name: "plant.substeps".into(),
-                value: 0.0,
-                reason: "must be at least 1",
+                value: f64::from(self.substeps),
+                reason: "must lie in [1, 100]",
             });
         }
         // Leg::with_mass_uncertainty names a bad u.

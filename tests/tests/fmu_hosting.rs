@@ -8,8 +8,10 @@ use quadleg_plant::ipc::names::LegName;
 use quadleg_plant::ipc::process::{PlantProcess, sibling_binary};
 
 fn handler(signal: i32) -> libc::sighandler_t {
+    // SAFETY: sigaction is plain old data; all zeros is a valid value.
     let mut old: libc::sigaction = unsafe { std::mem::zeroed() };
     assert_eq!(
+        // SAFETY: a query only (no new action), into a valid out-pointer.
         unsafe { libc::sigaction(signal, std::ptr::null(), &mut old) },
         0
     );

@@ -101,6 +101,11 @@ fn run(cli: Cli) -> Result<(), quadleg::Error> {
                 quadleg::model::docs::index_html(),
             )
             .map_err(io)?;
+            std::fs::write(
+                out.join("parameters.md"),
+                quadleg::config::params::markdown(),
+            )
+            .map_err(io)?;
             Ok(())
         }
         Command::Defaults => {

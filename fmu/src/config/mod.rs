@@ -3,11 +3,12 @@
 //! A scenario file overrides any subset of these fields; unknown keys are errors,
 //! and [`Config::validate`] rejects NaN, infinities and out-of-range values by name.
 
-use quadleg_plant::error::{require_each, require_finite, require_non_negative, require_positive};
 use quadleg_plant::{Leg, PlantConfig, Vec3};
 use serde::{Deserialize, Serialize};
 
 use crate::Error;
+
+pub mod params;
 
 /// One closed-loop run's parameters.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -172,13 +173,26 @@ impl Config {
         (self.path.duration / self.control_period).round() as u64
     }
 
-    /// Checks every field; the error names the first bad one.
+    /// Checks every field against its range in [`params::PARAMS`], then the rules
+    /// that join fields; the error names the first bad one.
     pub fn validate(&self) -> Result<(), Error> {
-        require_positive("control_period", self.control_period)?;
-        require_each("initial_deviation", &self.initial_deviation, require_finite)?;
-        self.leg.validate()?;
-        self.plant.validate()?;
-        self.path.validate()?;
+        for p in params::PARAMS {
+            for (name, value) in p.values(self) {
+                if !value.is_finite() {
+                    return Err(Error::Config(format!(
+                        "invalid parameter `{name}` = {value}: must be a finite number"
+                    )));
+                }
+                if !p.range.contains(value) {
+                    return Err(Error::Config(format!(
+                        "invalid parameter `{name}` = {}: must lie in {}",
+                        quadleg_fmi::Number(value),
+                        p.range
+                    )));
+                }
+            }
+        }
+        self.path.validate_joins()?;
         let periods = self.path.duration / self.control_period;
         if (periods - periods.round()).abs() > 1e-6 * periods.max(1.0) {
             return Err(Error::Config(format!(
@@ -186,50 +200,28 @@ impl Config {
                 self.path.duration, self.control_period
             )));
         }
-        let nonneg = require_non_negative;
-        require_each("tj.kp", &self.tj.kp, nonneg)?;
-        require_each("tj.kd", &self.tj.kd, nonneg)?;
-        let a = &self.atj;
-        for (name, v) in [
-            ("atj.gamma_pp", a.gamma_pp),
-            ("atj.gamma_pi", a.gamma_pi),
-            ("atj.gamma_dp", a.gamma_dp),
-            ("atj.gamma_di", a.gamma_di),
-            ("atj.kp_init", a.kp_init),
-            ("atj.kd_init", a.kd_init),
-        ] {
-            require_each(name, &v, nonneg)?;
+        if periods.round() > params::MAX_RUN_TICKS as f64 {
+            return Err(Error::Config(format!(
+                "path.duration / control_period = {periods} control periods; a run may have at most {}",
+                params::MAX_RUN_TICKS
+            )));
         }
-        nonneg("atj.delta_p", a.delta_p)?;
-        nonneg("atj.delta_d", a.delta_d)?;
-        require_positive("atj.omega_n", a.omega_n)?;
-        require_positive("atj.zeta", a.zeta)?;
-        let s = &self.smc;
-        require_each("smc.lambda", &s.lambda, require_positive)?;
-        require_each("smc.eta", &s.eta, nonneg)?;
-        require_each("smc.uncertainty_bound", &s.uncertainty_bound, nonneg)?;
-        require_positive("smc.boundary_layer", s.boundary_layer)?;
         Ok(())
     }
 }
 
 impl PathConfig {
-    pub fn validate(&self) -> Result<(), Error> {
-        require_each("path.start", &self.start, require_finite)?;
+    /// The rules that join the path's fields; each field's own range is in
+    /// [`params::PARAMS`].
+    fn validate_joins(&self) -> Result<(), Error> {
         for (name, v) in [
             ("path.lift_direction", self.lift_direction),
             ("path.step_direction", self.step_direction),
         ] {
-            require_each(name, &v, require_finite)?;
             if v.norm() == 0.0 {
                 return Err(Error::Config(format!("{name} must not be the zero vector")));
             }
         }
-        require_non_negative("path.step_length", self.step_length)?;
-        require_non_negative("path.step_height", self.step_height)?;
-        require_positive("path.accel_time", self.accel_time)?;
-        require_positive("path.acceleration", self.acceleration)?;
-        require_positive("path.duration", self.duration)?;
         if self.duration < 2.0 * self.accel_time {
             return Err(Error::Config(format!(
                 "path.duration = {} s must be at least twice path.accel_time = {} s",

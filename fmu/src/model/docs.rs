@@ -3,8 +3,9 @@
 
 use std::fmt::Write as _;
 
-use super::variables::{LOG_CATEGORIES, table};
-use crate::fmi2::description::{Causality, Start, VarType};
+use quadleg_fmi::{Causality, Model, Start, Value};
+
+use super::LegController;
 
 fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
@@ -76,9 +77,11 @@ state.</li>
 <p>Every error is reported through the logger under the category
 <code>logStatusError</code>, with the function and what was wrong: an unknown value
 reference, a NaN or out-of-range value, an illegal call sequence, a step that does
-not continue from the last communication point or passes the stop time, or an
-unreachable path. After an error the instance accepts only fmi2Reset,
-fmi2SetFMUstate, fmi2FreeInstance and reads. Messages never contain a bare
+not continue from the last communication point, passes the stop time or needs
+more than <code>max_step_ticks</code> control periods, or an unreachable path.
+After an error the instance accepts only fmi2Reset, fmi2SetFMUstate,
+fmi2FreeInstance and reads. Passing an FMU state where an instance belongs, or
+the reverse, is an error too; the instance lives on. Messages never contain a bare
 percent sign, so hosts that format them with printf print them as they are.</p>
 "#;
 
@@ -91,8 +94,14 @@ td,th{border:1px solid #ccc;padding:2px 6px;text-align:left;vertical-align:top}c
     );
     h.push_str(INTRO);
     h.push_str("<h2>Log categories</h2>\n<ul>\n");
-    for (name, what) in LOG_CATEGORIES {
-        let _ = writeln!(h, "<li><code>{name}</code>: {}</li>", esc(what));
+    let info = LegController::info();
+    for c in &info.header.log_categories {
+        let _ = writeln!(
+            h,
+            "<li><code>{}</code>: {}</li>",
+            c.name,
+            esc(c.description)
+        );
     }
     h.push_str("</ul>\n");
     for (title, causality) in [
@@ -102,16 +111,25 @@ td,th{border:1px solid #ccc;padding:2px 6px;text-align:left;vertical-align:top}c
     ] {
         let _ = writeln!(
             h,
-            "<h2>{title}</h2>\n<table><tr><th>name</th><th>vr</th><th>type</th><th>start</th><th>unit</th><th>description</th></tr>"
+            "<h2>{title}</h2>\n<table><tr><th>name</th><th>vr</th><th>type</th><th>start</th><th>unit</th><th>range</th><th>description</th></tr>"
         );
-        for e in table().iter().filter(|e| e.var.causality == causality) {
-            let v = &e.var;
-            let ty = match v.var_type {
-                VarType::Real => "Real".to_owned(),
-                VarType::Integer => "Integer".to_owned(),
-                VarType::Boolean => "Boolean".to_owned(),
-                VarType::String => "String".to_owned(),
-                VarType::Enumeration(t) => format!("Enumeration {t}"),
+        for v in info.variables.iter().filter(|v| v.causality == causality) {
+            let (ty, unit, range) = match &v.value {
+                Value::Real(a, _) => {
+                    let unit = match (a.unit, a.display_unit) {
+                        (Some(u), Some(d)) => format!("{u} (shown in {d})"),
+                        (Some(u), None) => u.to_owned(),
+                        _ => String::new(),
+                    };
+                    ("Real".to_owned(), unit, a.range.to_string())
+                }
+                Value::Integer(r, _) => ("Integer".to_owned(), String::new(), r.to_string()),
+                Value::Enumeration(t, _) => {
+                    let items = info.enum_type(t).map(|e| e.listing()).unwrap_or_default();
+                    (format!("Enumeration {t}"), String::new(), items)
+                }
+                Value::Boolean(_) => ("Boolean".to_owned(), String::new(), String::new()),
+                Value::String(_) => ("String".to_owned(), String::new(), String::new()),
             };
             let start = match &v.start {
                 Some(Start::Real(x)) => format!("{x:?}"),
@@ -120,17 +138,13 @@ td,th{border:1px solid #ccc;padding:2px 6px;text-align:left;vertical-align:top}c
                 Some(Start::String(x)) => esc(x),
                 None => String::new(),
             };
-            let unit = match (v.unit, v.display_unit) {
-                (Some(u), Some(d)) => format!("{u} (shown in {d})"),
-                (Some(u), None) => u.to_owned(),
-                _ => String::new(),
-            };
             let _ = writeln!(
                 h,
-                "<tr><td><code>{}</code></td><td>{}</td><td>{ty}</td><td>{start}</td><td>{}</td><td>{}</td></tr>",
+                "<tr><td><code>{}</code></td><td>{}</td><td>{ty}</td><td>{start}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
                 esc(&v.name),
                 v.value_reference,
                 esc(&unit),
+                esc(&range),
                 esc(&v.description)
             );
         }

@@ -5,8 +5,8 @@
 use std::ffi::{CStr, CString, c_void};
 
 use super::LegController;
-use crate::fmi2::Model;
-use crate::fmi2::ffi::{
+use quadleg_fmi::Model;
+use quadleg_fmi::ffi::{
     CallbackFunctions, Component, ComponentEnvironment, FmiString, Logger, Status, ValueReference,
 };
 
@@ -123,12 +123,13 @@ impl Instance {
             c,
             _callbacks: callbacks,
         };
-        // SAFETY: a live instance.
         ok(
+            // SAFETY: a live instance.
             unsafe { fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) },
             "fmi2SetupExperiment",
         )?;
         ok(
+            // SAFETY: a live instance and arrays of the stated length.
             unsafe { fmi2EnterInitializationMode(c) },
             "fmi2EnterInitializationMode",
         )?;
@@ -137,18 +138,21 @@ impl Instance {
 
     pub fn set_real(&self, name: &str, value: f64) -> Result<(), String> {
         ok(
+            // SAFETY: a live instance and arrays of the stated length.
             unsafe { fmi2SetReal(self.c, &vr(name), 1, &value) },
             "fmi2SetReal",
         )
     }
     pub fn set_integer(&self, name: &str, value: i32) -> Result<(), String> {
         ok(
+            // SAFETY: a live instance and arrays of the stated length.
             unsafe { fmi2SetInteger(self.c, &vr(name), 1, &value) },
             "fmi2SetInteger",
         )
     }
     pub fn set_boolean(&self, name: &str, value: bool) -> Result<(), String> {
         ok(
+            // SAFETY: a live instance and arrays of the stated length.
             unsafe { fmi2SetBoolean(self.c, &vr(name), 1, &i32::from(value)) },
             "fmi2SetBoolean",
         )
@@ -156,6 +160,7 @@ impl Instance {
     pub fn set_string(&self, name: &str, value: &str) -> Result<(), String> {
         let value = CString::new(value).map_err(|e| e.to_string())?;
         ok(
+            // SAFETY: a live instance and arrays of the stated length.
             unsafe { fmi2SetString(self.c, &vr(name), 1, &value.as_ptr()) },
             "fmi2SetString",
         )
@@ -164,6 +169,7 @@ impl Instance {
     /// fmi2ExitInitializationMode.
     pub fn start(self) -> Result<Self, String> {
         ok(
+            // SAFETY: a live instance and arrays of the stated length.
             unsafe { fmi2ExitInitializationMode(self.c) },
             "fmi2ExitInitializationMode",
         )?;
@@ -172,6 +178,7 @@ impl Instance {
 
     #[inline]
     pub fn do_step(&self, t: f64, h: f64) -> Result<(), String> {
+        // SAFETY: a live instance and arrays of the stated length.
         ok(unsafe { fmi2DoStep(self.c, t, h, 1) }, "fmi2DoStep")
     }
 
@@ -180,6 +187,7 @@ impl Instance {
     pub fn get_reals(&self, vrs: &[ValueReference], out: &mut [f64]) -> Result<(), String> {
         assert_eq!(vrs.len(), out.len());
         ok(
+            // SAFETY: a live instance and arrays of the stated length.
             unsafe { fmi2GetReal(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) },
             "fmi2GetReal",
         )

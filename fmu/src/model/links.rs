@@ -17,7 +17,6 @@ use serde::{Deserialize, Serialize};
 use super::View;
 use crate::config::Config;
 use crate::control::ControllerKind;
-use crate::fmi2::ModelResult;
 
 /// The shm and telemetry parameters.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -64,7 +63,7 @@ impl fmt::Debug for Links {
 }
 
 impl Links {
-    pub fn connect_plant(&mut self, shm: &ShmSettings) -> ModelResult {
+    pub fn connect_plant(&mut self, shm: &ShmSettings) -> Result<(), String> {
         let leg = LegName::new(&shm.leg)?;
         let wait = WaitPolicy {
             spin: Duration::from_secs_f64(shm.spin),
@@ -76,7 +75,7 @@ impl Links {
     }
 
     /// Gives the remote plant this model's parameters and state.
-    pub fn configure_and_reset(&self, config: &Config, state: State, t: f64) -> ModelResult {
+    pub fn configure_and_reset(&self, config: &Config, state: State, t: f64) -> Result<(), String> {
         let Some(link) = &self.plant else {
             return Err("not connected to a plant".into());
         };
@@ -86,7 +85,7 @@ impl Links {
         Ok(())
     }
 
-    pub fn open_telemetry(&mut self, shm: &ShmSettings) -> ModelResult {
+    pub fn open_telemetry(&mut self, shm: &ShmSettings) -> Result<(), String> {
         if self.telemetry.is_none() {
             let leg = LegName::new(&shm.leg)?;
             self.telemetry = Some(Arc::new(Mutex::new(TelemetryPublisher::new(&leg)?)));
@@ -95,11 +94,11 @@ impl Links {
     }
 
     /// Publishes the outputs after a tick. Telemetry never stops the control loop:
-    /// a failed send is dropped.
+    /// a failed send is reported for the caller to count, never retried.
     #[inline]
-    pub fn publish(&self, view: &View, controller: ControllerKind) {
+    pub fn publish(&self, view: &View, controller: ControllerKind) -> Result<(), String> {
         let Some(publisher) = &self.telemetry else {
-            return;
+            return Ok(());
         };
         let s = &view.sample;
         let sample = Telemetry {
@@ -119,6 +118,6 @@ impl Links {
             energy: view.summary.energy,
             ..Telemetry::default()
         };
-        let _ = lock(publisher).publish(sample);
+        lock(publisher).publish(sample)
     }
 }

@@ -13,15 +13,14 @@ use quadleg_plant::kinematics::fk;
 use quadleg_plant::{Leg, State, Vec3};
 use serde::{Deserialize, Serialize};
 
+use quadleg_fmi::{Enumeration, Log, Model, ModelInfo, Result as ModelResult};
+
 use crate::config::Config;
 use crate::control::{AnyController, Command, Controller, ControllerKind};
-use crate::fmi2::description::{ModelInfo, Variable};
-use crate::fmi2::{Model, ModelResult};
 use crate::metrics::{Metrics, Summary};
 use crate::path::Path;
 use crate::sim::{ClosedLoop, Sample};
 use links::{Links, ShmSettings};
-use variables::{Binding, Domain, Input, entry};
 
 /// Where the leg's plant runs (the `plant` enumeration).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -30,6 +29,58 @@ pub enum PlantMode {
     External = 2,
     /// In a `quadleg-plant` process (or a hardware driver), over iceoryx2.
     Shm = 3,
+}
+
+impl Enumeration for PlantMode {
+    const TYPE_NAME: &'static str = "PlantMode";
+    const DESCRIPTION: &'static str = "Where the leg's plant runs";
+    fn all() -> &'static [Self] {
+        &[Self::Embedded, Self::External, Self::Shm]
+    }
+    fn code(self) -> i32 {
+        self as i32
+    }
+    fn item_name(self) -> &'static str {
+        match self {
+            Self::Embedded => "embedded",
+            Self::External => "external",
+            Self::Shm => "shm",
+        }
+    }
+    fn item_description(self) -> &'static str {
+        match self {
+            Self::Embedded => "inside the FMU: the paper's closed loop, no inputs needed",
+            Self::External => "outside: the FMU is a pure controller from q_meas, qd_meas to tau",
+            Self::Shm => {
+                "in a quadleg-plant process or a hardware driver, in lock-step over iceoryx2 shared memory"
+            }
+        }
+    }
+}
+
+impl Enumeration for ControllerKind {
+    const TYPE_NAME: &'static str = "Controller";
+    const DESCRIPTION: &'static str = "The trajectory-tracking controller";
+    fn all() -> &'static [Self] {
+        &ControllerKind::ALL
+    }
+    fn code(self) -> i32 {
+        ControllerKind::code(self)
+    }
+    fn item_name(self) -> &'static str {
+        match self {
+            Self::SMC => "SMC",
+            Self::TJ => "TJ",
+            Self::ATJ => "ATJ",
+        }
+    }
+    fn item_description(self) -> &'static str {
+        match self {
+            Self::SMC => "sliding mode control in joint space (paper eqs. 3-11)",
+            Self::TJ => "transpose Jacobian (paper eq. 12)",
+            Self::ATJ => "adaptive transpose Jacobian (paper eqs. 16-25)",
+        }
+    }
 }
 
 /// What the outputs show at the current communication point.
@@ -67,7 +118,7 @@ impl External {
     }
 
     /// One control tick on the measurement `m`, taken at t_k = k·T.
-    fn tick(&mut self, m: &State) -> ModelResult {
+    fn tick(&mut self, m: &State) -> Result<(), String> {
         let t = self.k as f64 * self.period;
         for (name, v) in [("q_meas", m.q), ("qd_meas", m.qd)] {
             if let Some(i) = v.iter().position(|x| !x.is_finite()) {
@@ -160,7 +211,13 @@ pub struct LegController {
     pub plant: PlantMode,
     pub inputs: State,
     pub shm: ShmSettings,
+    /// The most control ticks one doStep may take (`max_step_ticks`).
+    pub max_step_ticks: i32,
     pub run: Option<Run>,
+    /// Telemetry samples that failed to publish; counts this instance's sends, so
+    /// it is not part of a saved state.
+    #[serde(skip)]
+    pub telemetry_failures: u64,
     /// Ports to other processes; never part of a saved state.
     #[serde(skip)]
     links: Links,
@@ -246,30 +303,10 @@ impl LegController {
         self.provisional = None;
         self.view = None;
     }
-
-    fn check_domain(var: &Variable, domain: Domain, value: f64) -> ModelResult {
-        let ok = match domain {
-            Domain::Any | Domain::NonNegative => true, // the layer checked min = 0
-            Domain::Positive => value > 0.0,
-            Domain::AboveMinusOne => value > -1.0,
-        };
-        if ok {
-            Ok(())
-        } else {
-            Err(format!(
-                "{value} is out of range: `{}` must be {}",
-                var.name,
-                match domain {
-                    Domain::Positive => "greater than zero",
-                    _ => "greater than -1",
-                }
-            ))
-        }
-    }
 }
 
 impl Model for LegController {
-    fn info() -> &'static ModelInfo {
+    fn info() -> &'static ModelInfo<Self> {
         variables::info()
     }
 
@@ -280,7 +317,9 @@ impl Model for LegController {
             plant: PlantMode::Embedded,
             inputs: State::default(),
             shm: ShmSettings::default(),
+            max_step_ticks: variables::DEFAULT_STEP_TICKS,
             run: None,
+            telemetry_failures: 0,
             links: Links::default(),
             resync: false,
             provisional: None,
@@ -293,7 +332,7 @@ impl Model for LegController {
         Ok(())
     }
 
-    fn exit_initialization(&mut self) -> ModelResult {
+    fn exit_initialization(&mut self, _log: &mut Log) -> ModelResult {
         self.view = None;
         self.run = Some(match self.provisional.take() {
             Some(run) => run,
@@ -311,14 +350,28 @@ impl Model for LegController {
         self.resync = true;
     }
 
-    fn do_step(&mut self, _time: f64, step: f64) -> ModelResult {
+    fn values_changed(&mut self) {
+        self.changed();
+    }
+
+    fn do_step(&mut self, _time: f64, step: f64, log: &mut Log) -> ModelResult {
         let period = self.config.control_period;
         let ratio = step / period;
+        // First the bound, so that h = 1e300 is refused before anything else.
+        let too_long = ratio.is_nan() || ratio > f64::from(self.max_step_ticks) + 0.5;
+        if too_long {
+            return Err(format!(
+                "communicationStepSize = {step} s is {ratio:e} control periods of {period} s; one step may take at most max_step_ticks = {}",
+                self.max_step_ticks
+            )
+            .into());
+        }
         let ticks = ratio.round();
         if ticks < 1.0 || (ratio - ticks).abs() > 1e-6 * ratio.max(1.0) {
             return Err(format!(
                 "communicationStepSize = {step} s is not a whole multiple of control_period = {period} s"
-            ));
+            )
+            .into());
         }
         self.view = None;
         self.sync_plant()?;
@@ -350,119 +403,20 @@ impl Model for LegController {
                 }
                 Run::External(ext) => ext.tick(&inputs)?,
             }
-            self.links.publish(&run.view(&inputs), controller);
-        }
-        Ok(())
-    }
-
-    fn get_real(&mut self, var: &Variable) -> ModelResult<f64> {
-        Ok(match entry(var).binding {
-            Binding::Param(get) => *get(&mut self.config),
-            Binding::Shm(get) => *get(&mut self.shm),
-            Binding::ParamVec(get, i) => get(&mut self.config)[i],
-            Binding::LinkParam(get, i) => *get(&mut self.config.leg.links[i]),
-            Binding::Input(Input::Q, i) => self.inputs.q[i],
-            Binding::Input(Input::Qd, i) => self.inputs.qd[i],
-            Binding::Output(get) => get(&self.view()?),
-            Binding::OutputVec(get, i) => get(&self.view()?)[i],
-            _ => unreachable!("not Real"),
-        })
-    }
-
-    fn set_real(&mut self, var: &Variable, value: f64) -> ModelResult {
-        let e = entry(var);
-        Self::check_domain(var, e.domain, value)?;
-        match e.binding {
-            Binding::Param(get) => *get(&mut self.config) = value,
-            Binding::Shm(get) => *get(&mut self.shm) = value,
-            Binding::ParamVec(get, i) => get(&mut self.config)[i] = value,
-            Binding::LinkParam(get, i) => *get(&mut self.config.leg.links[i]) = value,
-            Binding::Input(Input::Q, i) => self.inputs.q[i] = value,
-            Binding::Input(Input::Qd, i) => self.inputs.qd[i] = value,
-            _ => unreachable!("the layer only sets settable Reals"),
-        }
-        self.changed();
-        Ok(())
-    }
-
-    fn get_integer(&mut self, var: &Variable) -> ModelResult<i32> {
-        Ok(match entry(var).binding {
-            Binding::Substeps => self.config.plant.substeps as i32,
-            Binding::Controller => self.controller.code(),
-            Binding::Plant => self.plant as i32,
-            _ => unreachable!("not Integer"),
-        })
-    }
-
-    fn set_integer(&mut self, var: &Variable, value: i32) -> ModelResult {
-        match entry(var).binding {
-            Binding::Substeps => {
-                self.config.plant.substeps = u32::try_from(value)
-                    .ok()
-                    .filter(|n| *n >= 1)
-                    .ok_or_else(|| {
-                        format!("{value} is out of range: plant_substeps must be at least 1")
-                    })?;
-            }
-            Binding::Controller => {
-                self.controller = ControllerKind::from_code(value).ok_or_else(|| {
-                    format!("{value} is not a controller: SMC = 1, TJ = 2, ATJ = 3")
-                })?;
-            }
-            Binding::Plant => {
-                self.plant = match value {
-                    1 => PlantMode::Embedded,
-                    2 => PlantMode::External,
-                    3 => PlantMode::Shm,
-                    _ => {
-                        return Err(format!(
-                            "{value} is not a plant mode: embedded = 1, external = 2, shm = 3"
-                        ));
-                    }
+            if let Err(e) = self.links.publish(&run.view(&inputs), controller) {
+                if self.telemetry_failures == 0 {
+                    log.warn(format!(
+                        "telemetry: {e}; the control loop goes on, and the output telemetry_failures counts every lost sample"
+                    ));
                 }
+                self.telemetry_failures += 1;
             }
-            _ => unreachable!("not Integer"),
         }
-        self.changed();
-        Ok(())
-    }
-
-    fn get_boolean(&mut self, var: &Variable) -> ModelResult<bool> {
-        match entry(var).binding {
-            Binding::Telemetry => Ok(self.shm.telemetry),
-            _ => unreachable!("not Boolean"),
-        }
-    }
-
-    fn set_boolean(&mut self, var: &Variable, value: bool) -> ModelResult {
-        match entry(var).binding {
-            Binding::Telemetry => self.shm.telemetry = value,
-            _ => unreachable!("not Boolean"),
-        }
-        self.changed();
-        Ok(())
-    }
-
-    fn get_string(&mut self, var: &Variable) -> ModelResult<String> {
-        match entry(var).binding {
-            Binding::Leg => Ok(self.shm.leg.clone()),
-            _ => unreachable!("not String"),
-        }
-    }
-
-    fn set_string(&mut self, var: &Variable, value: &str) -> ModelResult {
-        match entry(var).binding {
-            Binding::Leg => {
-                self.shm.leg = quadleg_plant::ipc::LegName::new(value)?.as_str().to_owned()
-            }
-            _ => unreachable!("not String"),
-        }
-        self.changed();
         Ok(())
     }
 }
 
-crate::export_fmi2!(LegController);
+quadleg_fmi::export_fmi2!(LegController);
 
 /// `modelDescription.xml` for the FMU.
 pub fn model_description() -> String {

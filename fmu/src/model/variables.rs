@@ -1,68 +1,34 @@
-//! The FMU's variable table: the one definition of every variable's name, value
-//! reference, type, causality, start value, unit and meaning, and of where its value
-//! lives. `modelDescription.xml` is generated from it.
+//! The FMU's variables, declared once: name, type, causality, unit, range, meaning,
+//! and where the value lives. `modelDescription.xml`, the start values and every
+//! check the generic layer makes come from this table; the parameters' names and
+//! ranges come from [`crate::config::params`].
 //!
 //! Value references are the 1-based positions in this table: add new variables at
 //! the end so existing references stay stable.
 
 use std::sync::OnceLock;
 
-use quadleg_plant::{Link, Vec3};
-
-use super::View;
-use super::links::ShmSettings;
-use crate::config::Config;
-use crate::fmi2::description::{
-    Causality, EnumType, ModelInfo, Start, Unit, VarType, Variability, Variable,
+use quadleg_fmi::{
+    Access, Bound, Capabilities, Causality, DefaultExperiment, EnumType, Header, LogCategory,
+    ModelInfo, Range, RealAttributes, Unit, Value, Variable,
 };
+use quadleg_plant::Vec3;
+use quadleg_plant::ipc::LegName;
 
-/// Where a variable's value lives.
-#[derive(Clone, Copy)]
-pub enum Binding {
-    Param(fn(&mut Config) -> &mut f64),
-    ParamVec(fn(&mut Config) -> &mut Vec3, usize),
-    LinkParam(fn(&mut Link) -> &mut f64, usize),
-    Substeps,
-    Controller,
-    Plant,
-    Shm(fn(&mut ShmSettings) -> &mut f64),
-    Leg,
-    Telemetry,
-    Input(Input, usize),
-    Output(fn(&View) -> f64),
-    OutputVec(fn(&View) -> Vec3, usize),
-}
+use super::links::ShmSettings;
+use super::{LegController, PlantMode, View};
+use crate::ControllerKind;
+use crate::config::params::{self, Field, Param};
 
-#[derive(Clone, Copy, PartialEq, Eq)]
-pub enum Input {
-    Q,
-    Qd,
-}
+type Fmu = LegController;
+type Var = Variable<Fmu>;
 
-/// The values a Real parameter may take, beyond being finite.
-#[derive(Clone, Copy, PartialEq, Eq)]
-pub enum Domain {
-    Any,
-    NonNegative,
-    Positive,
-    /// Mass uncertainty: the masses (1 + u) must stay positive.
-    AboveMinusOne,
-}
+const AXES: [&str; 3] = ["x", "y", "z"];
 
-pub struct Entry {
-    pub var: Variable,
-    pub binding: Binding,
-    pub domain: Domain,
-}
-
-pub const LOG_CATEGORIES: [(&str, &str); 3] = [
-    (
-        "logStatusError",
-        "Errors: bad arguments, illegal call sequences, failed steps. Always logged.",
-    ),
-    ("logStatusWarning", "Warnings and discards. Always logged."),
-    ("logCalls", "Every FMI call, when debug logging is on."),
-];
+/// The most control ticks one doStep may take, and the default: they bound a
+/// step's work whatever the host asks (h = 1e300 is refused, not run).
+pub const MAX_STEP_TICKS: i32 = 10_000_000;
+pub const DEFAULT_STEP_TICKS: i32 = 1_000_000;
 
 fn units() -> Vec<Unit> {
     let u = |name, kg, m, s, rad, display: &[(&'static str, f64)]| Unit {
@@ -94,703 +60,454 @@ fn units() -> Vec<Unit> {
     ]
 }
 
-fn enums() -> Vec<EnumType> {
-    vec![
-        EnumType {
-            name: "Controller",
-            description: "The trajectory-tracking controller",
-            items: vec![
-                (
-                    "SMC",
-                    1,
-                    "sliding mode control in joint space (paper eqs. 3-11)",
-                ),
-                ("TJ", 2, "transpose Jacobian (paper eq. 12)"),
-                ("ATJ", 3, "adaptive transpose Jacobian (paper eqs. 16-25)"),
-            ],
-        },
-        EnumType {
-            name: "PlantMode",
-            description: "Where the leg's plant runs",
-            items: vec![
-                (
-                    "embedded",
-                    1,
-                    "inside the FMU: the paper's closed loop, no inputs needed",
-                ),
-                (
-                    "external",
-                    2,
-                    "outside: the FMU is a pure controller from q_meas, qd_meas to tau",
-                ),
-            ],
-        },
-    ]
+fn real(unit: &'static str, display_unit: Option<&'static str>, range: Range) -> RealAttributes {
+    RealAttributes {
+        unit: Some(unit),
+        display_unit,
+        range,
+    }
 }
 
-/// Builds the table; `table()` keeps it.
-struct Builder {
-    entries: Vec<Entry>,
-    defaults: Config,
-}
-
-const AXES: [&str; 3] = ["x", "y", "z"];
-
-/// Causality and start value of a Real.
-#[derive(Clone, Copy)]
-enum Role {
-    Parameter(f64),
-    Input,
-    Output,
-}
-
-/// A variable with no start value, unit or range yet.
-fn plain(name: String, var_type: VarType, causality: Causality, description: String) -> Variable {
-    let variability = match causality {
-        Causality::Parameter => Variability::Fixed,
-        Causality::Input | Causality::Output => match var_type {
-            VarType::Real => Variability::Continuous,
-            _ => Variability::Discrete,
-        },
+fn whole(min: i32, max: i32) -> Range {
+    let b = |v: i32| {
+        Some(Bound {
+            value: f64::from(v),
+            inclusive: true,
+        })
     };
-    Variable {
+    Range {
+        min: b(min),
+        max: b(max),
+    }
+}
+
+/// The FMU variables of one scenario parameter.
+fn param(key: &str) -> Vec<Var> {
+    let p: &'static Param = Param::by_key(key);
+    let attrs = || real(p.unit, p.display_unit, p.range);
+    let names = p.fmi_names();
+    match p.field {
+        Field::Real(get) => vec![Var::new(
+            p.fmi,
+            Causality::Parameter,
+            p.description,
+            Value::Real(
+                attrs(),
+                Access::read_write(
+                    move |m: &mut Fmu| *get(&mut m.config),
+                    move |m, v| *get(&mut m.config) = v,
+                ),
+            ),
+        )],
+        Field::Count(get) => {
+            let range = whole(
+                p.range.min.map_or(0, |b| b.value as i32),
+                p.range.max.map_or(i32::MAX, |b| b.value as i32),
+            );
+            vec![Var::new(
+                p.fmi,
+                Causality::Parameter,
+                p.description,
+                Value::Integer(
+                    range,
+                    Access::read_write(
+                        move |m: &mut Fmu| i32::try_from(*get(&mut m.config)).unwrap_or(i32::MAX),
+                        // The range checked v >= 1.
+                        move |m, v| *get(&mut m.config) = v.unsigned_abs(),
+                    ),
+                ),
+            )]
+        }
+        Field::Vec3(get) | Field::Joints(get) => (0..3)
+            .map(|i| {
+                let which = match p.field {
+                    Field::Joints(_) => format!("joint {}", i + 1),
+                    _ => format!("{} component", AXES[i]),
+                };
+                Var::new(
+                    names[i].clone(),
+                    Causality::Parameter,
+                    format!("{}, {which}", p.description),
+                    Value::Real(
+                        attrs(),
+                        Access::read_write(
+                            move |m: &mut Fmu| get(&mut m.config)[i],
+                            move |m, v| get(&mut m.config)[i] = v,
+                        ),
+                    ),
+                )
+            })
+            .collect(),
+        Field::Link(get) => (0..3)
+            .map(|i| {
+                Var::new(
+                    names[i].clone(),
+                    Causality::Parameter,
+                    format!("{}, link {}", p.description, i + 1),
+                    Value::Real(
+                        attrs(),
+                        Access::read_write(
+                            move |m: &mut Fmu| *get(&mut m.config.leg.links[i]),
+                            move |m, v| *get(&mut m.config.leg.links[i]) = v,
+                        ),
+                    ),
+                )
+            })
+            .collect(),
+    }
+}
+
+fn input3(
+    name: &str,
+    unit: &'static str,
+    display: &'static str,
+    what: &str,
+    get: fn(&mut LegController) -> &mut Vec3,
+) -> Vec<Var> {
+    (0..3)
+        .map(|i| {
+            Var::new(
+                format!("{name}[{}]", i + 1),
+                Causality::Input,
+                format!("{what} of joint {} (used when plant = external)", i + 1),
+                Value::Real(
+                    real(unit, Some(display), Range::ANY),
+                    Access::read_write(move |m: &mut Fmu| get(m)[i], move |m, v| get(m)[i] = v),
+                ),
+            )
+        })
+        .collect()
+}
+
+fn output(
+    name: &str,
+    unit: &'static str,
+    display: Option<&'static str>,
+    description: &str,
+    get: fn(&View) -> f64,
+) -> Var {
+    Var::new(
         name,
-        value_reference: 0,
-        var_type,
-        causality,
-        variability,
-        start: None,
-        unit: None,
-        display_unit: None,
-        min: None,
-        max: None,
+        Causality::Output,
         description,
-    }
+        Value::Real(
+            real(unit, display, Range::ANY),
+            Access::read(move |m: &mut Fmu| Ok(get(&m.view()?))),
+        ),
+    )
 }
 
-impl Builder {
-    /// Appends `var` with the next value reference; a Real's domain sets its `min`.
-    fn push(&mut self, mut var: Variable, domain: Domain, binding: Binding) {
-        var.value_reference = self.entries.len() as u32 + 1;
-        if var.var_type == VarType::Real {
-            var.min = match domain {
-                Domain::NonNegative | Domain::Positive => Some(0.0),
-                Domain::AboveMinusOne => Some(-1.0),
-                Domain::Any => None,
+/// Per-axis or per-joint descriptions of a 3-vector output.
+enum Per {
+    Axis,
+    Joint,
+}
+
+fn output3(
+    name: &str,
+    unit: &'static str,
+    display: Option<&'static str>,
+    what: &str,
+    per: Per,
+    get: fn(&View) -> Vec3,
+) -> Vec<Var> {
+    (0..3)
+        .map(|i| {
+            let which = match per {
+                Per::Axis => format!("{}, {} component", what, AXES[i]),
+                Per::Joint => format!("{what} of joint {}", i + 1),
             };
-        }
-        self.entries.push(Entry {
-            var,
-            binding,
-            domain,
-        });
-    }
-
-    /// A Real with unit `(unit, display unit)`; `role` gives causality and start value.
-    fn real(
-        &mut self,
-        name: String,
-        role: Role,
-        (unit, display): (&'static str, Option<&'static str>),
-        domain: Domain,
-        description: String,
-        binding: Binding,
-    ) {
-        let (causality, start) = match role {
-            Role::Parameter(x) => (Causality::Parameter, Some(Start::Real(x))),
-            Role::Input => (Causality::Input, Some(Start::Real(0.0))),
-            Role::Output => (Causality::Output, None),
-        };
-        let var = Variable {
-            start,
-            unit: Some(unit),
-            display_unit: display,
-            ..plain(name, VarType::Real, causality, description)
-        };
-        self.push(var, domain, binding);
-    }
-
-    fn param(
-        &mut self,
-        name: &str,
-        unit: &'static str,
-        display: Option<&'static str>,
-        domain: Domain,
-        description: &str,
-        get: fn(&mut Config) -> &mut f64,
-    ) {
-        let start = *get(&mut self.defaults);
-        self.real(
-            name.into(),
-            Role::Parameter(start),
-            (unit, display),
-            domain,
-            description.into(),
-            Binding::Param(get),
-        );
-    }
-
-    /// A 3-vector parameter as `name[1]`, `name[2]`, `name[3]`; `what(i)` describes element i.
-    fn param3(
-        &mut self,
-        name: &str,
-        unit: &'static str,
-        display: Option<&'static str>,
-        domain: Domain,
-        what: impl Fn(usize) -> String,
-        get: fn(&mut Config) -> &mut Vec3,
-    ) {
-        for i in 0..3 {
-            let start = get(&mut self.defaults)[i];
-            self.real(
+            Var::new(
                 format!("{name}[{}]", i + 1),
-                Role::Parameter(start),
-                (unit, display),
-                domain,
-                what(i),
-                Binding::ParamVec(get, i),
-            );
-        }
-    }
-
-    fn link3(
-        &mut self,
-        name: &str,
-        unit: &'static str,
-        display: Option<&'static str>,
-        what: &str,
-        get: fn(&mut Link) -> &mut f64,
-    ) {
-        for i in 0..3 {
-            let start = *get(&mut self.defaults.leg.links[i]);
-            let description = format!(
-                "{what} of link {} (nominal; the plant scales masses and inertias by 1 + mass_uncertainty)",
-                i + 1
-            );
-            self.real(
-                format!("leg.{name}[{}]", i + 1),
-                Role::Parameter(start),
-                (unit, display),
-                Domain::Positive,
-                description,
-                Binding::LinkParam(get, i),
-            );
-        }
-    }
-
-    fn integer(
-        &mut self,
-        name: &str,
-        var_type: VarType,
-        start: i32,
-        description: &str,
-        binding: Binding,
-    ) {
-        let var = Variable {
-            start: Some(Start::Integer(start)),
-            ..plain(
-                name.into(),
-                var_type,
-                Causality::Parameter,
-                description.into(),
+                Causality::Output,
+                which,
+                Value::Real(
+                    real(unit, display, Range::ANY),
+                    Access::read(move |m: &mut Fmu| Ok(get(&m.view()?)[i])),
+                ),
             )
-        };
-        self.push(var, Domain::Any, binding);
-    }
-
-    fn text(&mut self, name: &str, start: &str, description: &str, binding: Binding) {
-        let var = Variable {
-            start: Some(Start::String(start.into())),
-            ..plain(
-                name.into(),
-                VarType::String,
-                Causality::Parameter,
-                description.into(),
-            )
-        };
-        self.push(var, Domain::Any, binding);
-    }
-
-    fn flag(&mut self, name: &str, start: bool, description: &str, binding: Binding) {
-        let var = Variable {
-            start: Some(Start::Boolean(start)),
-            ..plain(
-                name.into(),
-                VarType::Boolean,
-                Causality::Parameter,
-                description.into(),
-            )
-        };
-        self.push(var, Domain::Any, binding);
-    }
-
-    fn shm(
-        &mut self,
-        name: &str,
-        domain: Domain,
-        description: &str,
-        get: fn(&mut ShmSettings) -> &mut f64,
-    ) {
-        let start = *get(&mut ShmSettings::default());
-        self.real(
-            name.into(),
-            Role::Parameter(start),
-            ("s", Some("ms")),
-            domain,
-            description.into(),
-            Binding::Shm(get),
-        );
-    }
-
-    fn output(
-        &mut self,
-        name: &str,
-        unit: &'static str,
-        display: Option<&'static str>,
-        description: &str,
-        get: fn(&View) -> f64,
-    ) {
-        self.real(
-            name.into(),
-            Role::Output,
-            (unit, display),
-            Domain::Any,
-            description.into(),
-            Binding::Output(get),
-        );
-    }
-
-    fn output3(
-        &mut self,
-        name: &str,
-        unit: &'static str,
-        display: Option<&'static str>,
-        what: impl Fn(usize) -> String,
-        get: fn(&View) -> Vec3,
-    ) {
-        for i in 0..3 {
-            self.real(
-                format!("{name}[{}]", i + 1),
-                Role::Output,
-                (unit, display),
-                Domain::Any,
-                what(i),
-                Binding::OutputVec(get, i),
-            );
-        }
-    }
-
-    fn input3(
-        &mut self,
-        name: &str,
-        unit: &'static str,
-        display: &'static str,
-        what: &str,
-        input: Input,
-    ) {
-        for i in 0..3 {
-            let description = format!("{what} of joint {} (used when plant = external)", i + 1);
-            self.real(
-                format!("{name}[{}]", i + 1),
-                Role::Input,
-                (unit, Some(display)),
-                Domain::Any,
-                description,
-                Binding::Input(input, i),
-            );
-        }
-    }
+        })
+        .collect()
 }
 
-fn joint(what: &'static str) -> impl Fn(usize) -> String {
-    move |i| format!("{what} of joint {}", i + 1)
+fn shm(name: &str, range: Range, description: &str, get: fn(&mut ShmSettings) -> &mut f64) -> Var {
+    Var::new(
+        name,
+        Causality::Parameter,
+        description,
+        Value::Real(
+            real("s", Some("ms"), range),
+            Access::read_write(
+                move |m: &mut Fmu| *get(&mut m.shm),
+                move |m, v| *get(&mut m.shm) = v,
+            ),
+        ),
+    )
 }
 
-fn axis(what: &'static str) -> impl Fn(usize) -> String {
-    move |i| format!("{what}, {} component", AXES[i])
-}
-
-fn build() -> Vec<Entry> {
-    use Domain::*;
-    let mut b = Builder {
-        entries: Vec::new(),
-        defaults: Config::default(),
-    };
-    b.integer(
-        "controller",
-        VarType::Enumeration("Controller"),
-        3,
-        "The controller: SMC = 1, TJ = 2, ATJ = 3",
-        Binding::Controller,
-    );
-    b.integer("plant", VarType::Enumeration("PlantMode"), 1, "Where the plant runs: embedded = 1 (inside the FMU) or external = 2 (inputs q_meas, qd_meas)", Binding::Plant);
-    b.param(
+fn build() -> Vec<Var> {
+    use Per::{Axis, Joint};
+    let mut v = vec![
+        Var::new(
+            "controller",
+            Causality::Parameter,
+            "The controller",
+            Value::enumeration::<ControllerKind>(
+                |m: &mut Fmu| m.controller,
+                |m, k| m.controller = k,
+            ),
+        ),
+        Var::new(
+            "plant",
+            Causality::Parameter,
+            "Where the plant runs",
+            Value::enumeration::<PlantMode>(|m: &mut Fmu| m.plant, |m, p| m.plant = p),
+        ),
+    ];
+    for key in [
         "control_period",
-        "s",
-        Some("ms"),
-        Positive,
-        "Control period T: the controller runs every T with zero-order hold",
-        |c| &mut c.control_period,
-    );
-    b.integer(
-        "plant_substeps",
-        VarType::Integer,
-        10,
-        "RK4 substeps of the embedded plant per control period (at least 1)",
-        Binding::Substeps,
-    );
-    b.param("mass_uncertainty", "1", Some("%"), AboveMinusOne, "Mass uncertainty u: the embedded plant's masses and inertias are nominal x (1 + u); SMC keeps the nominal model", |c| &mut c.plant.mass_uncertainty);
-    b.param3(
-        "deviation",
-        "m",
-        Some("mm"),
-        Any,
-        axis("Initial foot deviation from the path start, p(0) = p_start + deviation"),
-        |c| &mut c.initial_deviation,
-    );
-    b.param3(
-        "gravity",
-        "m/s2",
-        None,
-        Any,
-        axis("Gravitational acceleration in the base frame (x points up)"),
-        |c| &mut c.leg.gravity,
-    );
-    b.link3("mass", "kg", Some("g"), "Mass", |l| &mut l.mass);
-    b.link3("length", "m", Some("mm"), "Length", |l| &mut l.length);
-    b.link3(
-        "com",
-        "m",
-        Some("mm"),
-        "Distance from the joint to the centre of mass",
-        |l| &mut l.com,
-    );
-    b.link3(
-        "inertia",
-        "kg.m2",
-        None,
-        "Transverse inertia about the centre of mass",
-        |l| &mut l.inertia,
-    );
-    b.param3(
+        "plant.substeps",
+        "plant.mass_uncertainty",
+        "initial_deviation",
+        "leg.gravity",
+        "leg.links.mass",
+        "leg.links.length",
+        "leg.links.com",
+        "leg.links.inertia",
         "path.start",
-        "m",
-        Some("mm"),
-        Any,
-        axis("Desired foot position at t = 0"),
-        |c| &mut c.path.start,
-    );
-    b.param3(
         "path.lift_direction",
-        "1",
-        None,
-        Any,
-        axis("Direction of the step height (normalised)"),
-        |c| &mut c.path.lift_direction,
-    );
-    b.param3(
         "path.step_direction",
-        "1",
-        None,
-        Any,
-        axis("Direction of the step length (normalised)"),
-        |c| &mut c.path.step_direction,
-    );
-    b.param(
         "path.step_length",
-        "m",
-        Some("mm"),
-        NonNegative,
-        "Step length S of the semi-ellipse",
-        |c| &mut c.path.step_length,
-    );
-    b.param(
         "path.step_height",
-        "m",
-        Some("mm"),
-        NonNegative,
-        "Step height H of the semi-ellipse",
-        |c| &mut c.path.step_height,
-    );
-    b.param(
         "path.accel_time",
-        "s",
-        None,
-        Positive,
-        "Acceleration time t_a of the trapezoidal time law (eq. 28)",
-        |c| &mut c.path.accel_time,
-    );
-    b.param(
         "path.acceleration",
-        "m/s2",
-        None,
-        Positive,
-        "Acceleration a of the trapezoidal time law (eq. 28)",
-        |c| &mut c.path.acceleration,
-    );
-    b.param(
         "path.duration",
-        "s",
-        None,
-        Positive,
-        "Duration t_f of the step; a whole number of control periods",
-        |c| &mut c.path.duration,
-    );
-    b.param3(
-        "tj.Kp",
-        "N/m",
-        None,
-        NonNegative,
-        axis("TJ proportional gain K_p"),
-        |c| &mut c.tj.kp,
-    );
-    b.param3(
-        "tj.Kd",
-        "N.s/m",
-        None,
-        NonNegative,
-        axis("TJ derivative gain K_d"),
-        |c| &mut c.tj.kd,
-    );
-    b.param3(
-        "atj.Gamma_PP",
-        "N/m3",
-        None,
-        NonNegative,
-        axis("ATJ proportional adaptation rate Gamma_PP (eq. 19)"),
-        |c| &mut c.atj.gamma_pp,
-    );
-    b.param3(
-        "atj.Gamma_PI",
-        "N/m3",
-        None,
-        NonNegative,
-        axis("ATJ integral adaptation rate Gamma_PI (eqs. 20, 24)"),
-        |c| &mut c.atj.gamma_pi,
-    );
-    b.param3(
-        "atj.Gamma_dP",
-        "N.s3/m3",
-        None,
-        NonNegative,
-        axis("ATJ proportional adaptation rate Gamma_dP (eq. 21)"),
-        |c| &mut c.atj.gamma_dp,
-    );
-    b.param3(
-        "atj.Gamma_dI",
-        "N.s3/m3",
-        None,
-        NonNegative,
-        axis("ATJ integral adaptation rate Gamma_dI (eq. 22)"),
-        |c| &mut c.atj.gamma_di,
-    );
-    b.param(
-        "atj.delta_P",
-        "1/s",
-        None,
-        NonNegative,
-        "ATJ leakage delta_P of K_PI (eq. 20)",
-        |c| &mut c.atj.delta_p,
-    );
-    b.param(
+        "tj.kp",
+        "tj.kd",
+        "atj.gamma_pp",
+        "atj.gamma_pi",
+        "atj.gamma_dp",
+        "atj.gamma_di",
+        "atj.delta_p",
         "atj.delta_d",
-        "1/s",
-        None,
-        NonNegative,
-        "ATJ leakage delta_d of K_dI (eq. 22)",
-        |c| &mut c.atj.delta_d,
-    );
-    b.param3(
-        "atj.Kp_init",
-        "N/m",
-        None,
-        NonNegative,
-        axis("ATJ initial K_PI"),
-        |c| &mut c.atj.kp_init,
-    );
-    b.param3(
-        "atj.Kd_init",
-        "N.s/m",
-        None,
-        NonNegative,
-        axis("ATJ initial K_dI"),
-        |c| &mut c.atj.kd_init,
-    );
-    b.param(
+        "atj.kp_init",
+        "atj.kd_init",
         "atj.omega_n",
-        "rad/s",
-        None,
-        Positive,
-        "Natural frequency of ATJ's reference model (eq. 25)",
-        |c| &mut c.atj.omega_n,
-    );
-    b.param(
         "atj.zeta",
-        "1",
-        None,
-        Positive,
-        "Damping ratio of ATJ's reference model (eq. 25)",
-        |c| &mut c.atj.zeta,
-    );
-    b.param3(
         "smc.lambda",
-        "1/s",
-        None,
-        Positive,
-        joint("SMC sliding-surface slope lambda"),
-        |c| &mut c.smc.lambda,
-    );
-    b.param3(
         "smc.eta",
-        "rad/s2",
-        None,
-        NonNegative,
-        joint("SMC reaching rate eta"),
-        |c| &mut c.smc.eta,
-    );
-    b.param3(
-        "smc.F_un",
-        "rad/s2",
-        None,
-        NonNegative,
-        joint("SMC uncertainty bound F_un; the switching gain is K = eta + F_un"),
-        |c| &mut c.smc.uncertainty_bound,
-    );
-    b.param(
-        "smc.Phi",
-        "rad/s",
-        None,
-        Positive,
-        "SMC boundary layer Phi of tanh(s / Phi)",
-        |c| &mut c.smc.boundary_layer,
-    );
-    b.input3("q_meas", "rad", "deg", "Measured angle", Input::Q);
-    b.input3(
+        "smc.uncertainty_bound",
+        "smc.boundary_layer",
+    ] {
+        v.extend(param(key));
+    }
+    v.extend(input3("q_meas", "rad", "deg", "Measured angle", |m| {
+        &mut m.inputs.q
+    }));
+    v.extend(input3(
         "qd_meas",
         "rad/s",
         "deg/s",
         "Measured angular velocity",
-        Input::Qd,
-    );
-    b.output3(
+        |m| &mut m.inputs.qd,
+    ));
+    v.extend(output3(
         "tau",
         "N.m",
         None,
-        joint("Torque held over the step just completed"),
+        "Torque held over the step just completed",
+        Joint,
         |v| v.sample.tau,
-    );
-    b.output3(
+    ));
+    v.extend(output3(
         "q",
         "rad",
         Some("deg"),
-        joint("Angle at the current communication point"),
+        "Angle at the current communication point",
+        Joint,
         |v| v.sample.q,
-    );
-    b.output3(
+    ));
+    v.extend(output3(
         "qd",
         "rad/s",
         Some("deg/s"),
-        joint("Angular velocity at the current communication point"),
+        "Angular velocity at the current communication point",
+        Joint,
         |v| v.sample.qd,
-    );
-    b.output3("p", "m", Some("mm"), axis("Foot position FK(q)"), |v| {
-        v.sample.p
-    });
-    b.output3(
+    ));
+    v.extend(output3(
+        "p",
+        "m",
+        Some("mm"),
+        "Foot position FK(q)",
+        Axis,
+        |v| v.sample.p,
+    ));
+    v.extend(output3(
         "p_d",
         "m",
         Some("mm"),
-        axis("Desired foot position on the path"),
+        "Desired foot position on the path",
+        Axis,
         |v| v.sample.p_d,
-    );
-    b.output3("e", "m", Some("mm"), axis("Tracking error p_d - p"), |v| {
-        v.sample.e
-    });
-    b.output3(
+    ));
+    v.extend(output3(
+        "e",
+        "m",
+        Some("mm"),
+        "Tracking error p_d - p",
+        Axis,
+        |v| v.sample.e,
+    ));
+    v.extend(output3(
         "rmse",
         "m",
         Some("mm"),
-        axis("Root mean square of e since t = 0 (eq. 26, trapezoid)"),
+        "Root mean square of e since t = 0 (eq. 26, trapezoid)",
+        Axis,
         |v| v.summary.rmse,
-    );
-    b.output(
+    ));
+    v.push(output(
         "rmse_norm",
         "m",
         Some("mm"),
         "Euclidean norm of the three RMSE components",
         |v| v.summary.rmse_norm,
-    );
-    b.output(
+    ));
+    v.push(output(
         "energy",
         "J",
         None,
         "Control energy since t = 0: sum of |tau' dq| per period (eq. 27)",
         |v| v.summary.energy,
-    );
-    b.output3(
+    ));
+    v.extend(output3(
         "Kp",
         "N/m",
         None,
-        axis("Proportional gain used for tau (ATJ adapts it; zero for SMC)"),
+        "Proportional gain used for tau (ATJ adapts it; zero for SMC)",
+        Axis,
         |v| v.sample.kp,
-    );
-    b.output3(
+    ));
+    v.extend(output3(
         "Kd",
         "N.s/m",
         None,
-        axis("Derivative gain used for tau (ATJ adapts it; zero for SMC)"),
+        "Derivative gain used for tau (ATJ adapts it; zero for SMC)",
+        Axis,
         |v| v.sample.kd,
-    );
+    ));
     // Added for plant = shm; appended to keep earlier value references stable.
-    b.text(
+    v.push(Var::new(
         "leg",
-        "leg0",
+        Causality::Parameter,
         "The leg whose iceoryx2 services to use: quadleg/<leg>/plant/* and quadleg/<leg>/telemetry",
-        Binding::Leg,
-    );
-    b.flag("telemetry", false, "Publish a telemetry sample every tick on quadleg/<leg>/telemetry (always on when plant = shm)", Binding::Telemetry);
-    b.shm(
+        Value::String(
+            Access::read_write(|m: &mut Fmu| m.shm.leg.clone(), |m, s| m.shm.leg = s)
+                .checked(|s: &String| LegName::new(s).map(|_| ())),
+        ),
+    ));
+    v.push(Var::new(
+        "telemetry",
+        Causality::Parameter,
+        "Publish a telemetry sample every tick on quadleg/<leg>/telemetry (always on when plant = shm)",
+        Value::Boolean(Access::read_write(|m: &mut Fmu| m.shm.telemetry, |m, b| m.shm.telemetry = b)),
+    ));
+    let at_most = |max: f64| Range {
+        min: Some(Bound {
+            value: 0.0,
+            inclusive: false,
+        }),
+        max: Some(Bound {
+            value: max,
+            inclusive: true,
+        }),
+    };
+    v.push(shm(
         "shm_timeout",
-        Positive,
+        at_most(60.0),
         "How long a step waits for the plant process before it fails (plant = shm)",
         |s| &mut s.timeout,
-    );
-    b.shm(
+    ));
+    v.push(shm(
         "shm_spin",
-        NonNegative,
+        Range {
+            min: Some(Bound {
+                value: 0.0,
+                inclusive: true,
+            }),
+            max: Some(Bound {
+                value: 1.0,
+                inclusive: true,
+            }),
+        },
         "How long a step busy-spins for the plant's answer before it blocks (plant = shm)",
         |s| &mut s.spin,
-    );
-    b.entries
-}
-
-/// The table, built once.
-pub fn table() -> &'static [Entry] {
-    static TABLE: OnceLock<Vec<Entry>> = OnceLock::new();
-    TABLE.get_or_init(build)
-}
-
-/// The table's entry for a variable the generic layer already resolved.
-pub fn entry(var: &Variable) -> &'static Entry {
-    &table()[var.value_reference as usize - 1]
+    ));
+    // Added for bounded work and visible telemetry loss.
+    v.push(Var::new(
+        "max_step_ticks",
+        Causality::Parameter,
+        "The most control periods one doStep may take; a longer step is an error, so every call returns in bounded time",
+        Value::Integer(
+            whole(1, MAX_STEP_TICKS),
+            Access::read_write(|m: &mut Fmu| m.max_step_ticks, |m, n| m.max_step_ticks = n),
+        ),
+    ));
+    v.push(Var::new(
+        "telemetry_failures",
+        Causality::Output,
+        "Telemetry samples that could not be published since instantiation (the first failure is also logged as a warning)",
+        Value::Integer(
+            Range::ANY,
+            Access::read(|m: &mut Fmu| Ok(i32::try_from(m.telemetry_failures).unwrap_or(i32::MAX))),
+        ),
+    ));
+    v
 }
 
 /// The description the generic layer and `modelDescription.xml` use.
-pub fn info() -> &'static ModelInfo {
-    static INFO: OnceLock<ModelInfo> = OnceLock::new();
+pub fn info() -> &'static ModelInfo<LegController> {
+    static INFO: OnceLock<ModelInfo<LegController>> = OnceLock::new();
     INFO.get_or_init(|| {
-        let defaults = Config::default();
-        ModelInfo {
+        let defaults = crate::Config::default();
+        let header = Header {
             model_name: "QuadLegController",
             model_identifier: "QuadLegController",
             description: "SMC, TJ and ATJ trajectory tracking for a 3-DOF quadruped leg (Shojaei, Rahmanei and Sadati), with an optional embedded RK4 plant",
             version: env!("CARGO_PKG_VERSION"),
             generation_tool: format!("quadleg {}", env!("CARGO_PKG_VERSION")),
-            log_categories: LOG_CATEGORIES.to_vec(),
+            capabilities: Capabilities {
+                can_handle_variable_communication_step_size: true,
+                can_get_and_set_fmu_state: true,
+                can_serialize_fmu_state: true,
+                can_be_instantiated_only_once_per_process: false,
+            },
+            log_categories: LogCategory::LAYER.to_vec(),
             units: units(),
-            enums: enums(),
-            default_experiment: (0.0, defaults.path.duration, defaults.control_period),
-            variables: table().iter().map(|e| e.var.clone()).collect(),
-        }
+            enums: vec![EnumType::of::<ControllerKind>(), EnumType::of::<PlantMode>()],
+            default_experiment: DefaultExperiment {
+                start_time: 0.0,
+                stop_time: defaults.path.duration,
+                step_size: defaults.control_period,
+            },
+        };
+        ModelInfo::new(header, build())
     })
+}
+
+/// Every scenario parameter appears in the FMU, under the names the table gives.
+pub fn parameters_are_all_variables() -> Result<(), String> {
+    let info = info();
+    for p in params::PARAMS {
+        for name in p.fmi_names() {
+            if !info.variables.iter().any(|v| v.name == name) {
+                return Err(format!(
+                    "parameter `{}` has no FMU variable `{name}`",
+                    p.key
+                ));
+            }
+        }
+    }
+    Ok(())
 }
