@@ -1,113 +1,152 @@
 //! The generic FMI layer on a toy model that knows nothing of legs: the state
-//! machine, argument checks, panic safety and FMU states.
+//! machine, argument checks, handles, status escalation, panic safety and FMU states.
 
 use std::ffi::{CStr, CString, c_char};
 use std::sync::{Mutex, OnceLock};
 
-use quadleg::fmi2::api;
-use quadleg::fmi2::description::{Causality, ModelInfo, Start, VarType, Variability, Variable};
-use quadleg::fmi2::ffi::{
+use quadleg_fmi::api;
+use quadleg_fmi::ffi::{
     CallbackFunctions, Component, ComponentEnvironment, FmiString, Logger, Status,
 };
-use quadleg::fmi2::{Model, ModelResult};
+use quadleg_fmi::{
+    Access, Bound, Capabilities, Causality, DefaultExperiment, EnumType, Enumeration, Error,
+    Header, Log, LogCategory, Model, ModelInfo, Range, RealAttributes, Result, Value, Variable,
+};
 use serde::{Deserialize, Serialize};
 
-/// y = x · t; stepping with x = 13 panics, as a bug inside a model would.
+/// y = x · t. Stepping with x = 13 panics, as a bug inside a model would; x = 5
+/// warns, x = 7 discards and x = 666 is fatal.
 #[derive(Clone, Serialize, Deserialize)]
 struct Toy {
     x: f64,
     t: f64,
+    mode: Mode,
 }
 
-fn var(name: &str, vr: u32, causality: Causality) -> Variable {
-    Variable {
-        name: name.into(),
-        value_reference: vr,
-        var_type: VarType::Real,
-        causality,
-        variability: if causality == Causality::Parameter {
-            Variability::Tunable
-        } else {
-            Variability::Continuous
-        },
-        start: (causality == Causality::Parameter).then_some(Start::Real(1.0)),
-        unit: None,
-        display_unit: None,
-        min: None,
-        max: None,
-        description: name.into(),
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+enum Mode {
+    Slow = 1,
+    Fast = 2,
+}
+
+impl Enumeration for Mode {
+    const TYPE_NAME: &'static str = "Mode";
+    const DESCRIPTION: &'static str = "how fast";
+    fn all() -> &'static [Self] {
+        &[Self::Slow, Self::Fast]
+    }
+    fn code(self) -> i32 {
+        self as i32
+    }
+    fn item_name(self) -> &'static str {
+        match self {
+            Self::Slow => "slow",
+            Self::Fast => "fast",
+        }
+    }
+    fn item_description(self) -> &'static str {
+        "a mode"
     }
 }
 
 impl Model for Toy {
-    fn info() -> &'static ModelInfo {
-        static INFO: OnceLock<ModelInfo> = OnceLock::new();
-        INFO.get_or_init(|| ModelInfo {
-            model_name: "Toy",
-            model_identifier: "Toy",
-            description: "y = x t",
-            version: "1",
-            generation_tool: "test".into(),
-            log_categories: vec![
-                ("logStatusError", ""),
-                ("logStatusWarning", ""),
-                ("logCalls", ""),
-            ],
-            units: vec![],
-            enums: vec![],
-            default_experiment: (0.0, 1.0, 0.1),
-            variables: vec![
-                var("x", 1, Causality::Parameter),
-                var("y", 2, Causality::Output),
-            ],
+    fn info() -> &'static ModelInfo<Self> {
+        static INFO: OnceLock<ModelInfo<Toy>> = OnceLock::new();
+        INFO.get_or_init(|| {
+            let x_range = Range {
+                min: None,
+                max: Some(Bound {
+                    value: 1000.0,
+                    inclusive: false,
+                }),
+            };
+            ModelInfo::new(
+                Header {
+                    model_name: "Toy",
+                    model_identifier: "Toy",
+                    description: "y = x t",
+                    version: "1",
+                    generation_tool: "test".into(),
+                    capabilities: Capabilities {
+                        can_handle_variable_communication_step_size: true,
+                        can_get_and_set_fmu_state: true,
+                        can_serialize_fmu_state: true,
+                        can_be_instantiated_only_once_per_process: false,
+                    },
+                    log_categories: LogCategory::LAYER.to_vec(),
+                    units: vec![],
+                    enums: vec![EnumType::of::<Mode>()],
+                    default_experiment: DefaultExperiment {
+                        start_time: 0.0,
+                        stop_time: 1.0,
+                        step_size: 0.1,
+                    },
+                },
+                vec![
+                    Variable::new(
+                        "x",
+                        Causality::Parameter,
+                        "x",
+                        Value::Real(
+                            RealAttributes {
+                                range: x_range,
+                                ..RealAttributes::default()
+                            },
+                            Access::read_write(|m: &mut Toy| m.x, |m, v| m.x = v).checked(
+                                |v: &f64| {
+                                    if *v < 0.0 {
+                                        Err("x must not be negative".into())
+                                    } else {
+                                        Ok(())
+                                    }
+                                },
+                            ),
+                        ),
+                    )
+                    .tunable(),
+                    Variable::new(
+                        "y",
+                        Causality::Output,
+                        "y",
+                        Value::Real(
+                            RealAttributes::default(),
+                            Access::read(|m: &mut Toy| Ok(m.x * m.t)),
+                        ),
+                    ),
+                    Variable::new(
+                        "mode",
+                        Causality::Parameter,
+                        "mode",
+                        Value::enumeration::<Mode>(|m: &mut Toy| m.mode, |m, v| m.mode = v),
+                    ),
+                ],
+            )
         })
     }
     fn new() -> Self {
-        Self { x: 1.0, t: 0.0 }
+        Self {
+            x: 1.0,
+            t: 0.0,
+            mode: Mode::Slow,
+        }
     }
-    fn setup_experiment(&mut self, start: f64, _stop: Option<f64>) -> ModelResult {
+    fn setup_experiment(&mut self, start: f64, _stop: Option<f64>) -> Result {
         self.t = start;
         Ok(())
     }
-    fn exit_initialization(&mut self) -> ModelResult {
+    fn exit_initialization(&mut self, _: &mut Log) -> Result {
         Ok(())
     }
-    fn do_step(&mut self, _time: f64, step: f64) -> ModelResult {
-        assert!(self.x != 13.0, "unlucky x");
+    fn do_step(&mut self, _time: f64, step: f64, log: &mut Log) -> Result {
+        match self.x {
+            13.0 => panic!("unlucky x"),
+            5.0 => log.warn("x is five"),
+            7.0 => return Err(Error::discard("seven is not a step")),
+            666.0 => return Err(Error::fatal("the beast")),
+            _ => {}
+        }
         self.t += step;
         Ok(())
-    }
-    fn get_real(&mut self, var: &Variable) -> ModelResult<f64> {
-        Ok(if var.value_reference == 1 {
-            self.x
-        } else {
-            self.x * self.t
-        })
-    }
-    fn set_real(&mut self, _var: &Variable, value: f64) -> ModelResult {
-        if value < 0.0 {
-            return Err("x must not be negative".into());
-        }
-        self.x = value;
-        Ok(())
-    }
-    fn get_integer(&mut self, _: &Variable) -> ModelResult<i32> {
-        unreachable!()
-    }
-    fn get_boolean(&mut self, _: &Variable) -> ModelResult<bool> {
-        unreachable!()
-    }
-    fn get_string(&mut self, _: &Variable) -> ModelResult<String> {
-        unreachable!()
-    }
-    fn set_integer(&mut self, _: &Variable, _: i32) -> ModelResult {
-        unreachable!()
-    }
-    fn set_boolean(&mut self, _: &Variable, _: bool) -> ModelResult {
-        unreachable!()
-    }
-    fn set_string(&mut self, _: &Variable, _: &str) -> ModelResult {
-        unreachable!()
     }
 }
 
@@ -120,6 +159,7 @@ unsafe extern "C" fn logger(
     _category: FmiString,
     message: FmiString,
 ) {
+    // SAFETY: live handles and arrays of the stated length, or a bad handle the layer must refuse.
     let text = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
     LOG.lock()
         .unwrap()
@@ -147,6 +187,7 @@ fn instantiate(name: &str) -> Component {
     let name = CString::new(name).unwrap();
     let guid = CString::new(Toy::info().guid()).unwrap();
     let cb = callbacks();
+    // SAFETY: valid strings and callbacks.
     unsafe { api::instantiate::<Toy>(name.as_ptr(), 1, guid.as_ptr(), std::ptr::null(), &cb, 0, 0) }
 }
 
@@ -180,11 +221,13 @@ fn initialized(name: &str) -> Component {
 
 fn get(c: Component, vr: u32) -> (Status, f64) {
     let mut v = f64::NAN;
+    // SAFETY: live handles and arrays of the stated length, or a bad handle the layer must refuse.
     let s = unsafe { api::get_real::<Toy>(c, &vr, 1, &mut v) };
     (s, v)
 }
 
 fn set(c: Component, vr: u32, value: f64) -> Status {
+    // SAFETY: live handles and arrays of the stated length, or a bad handle the layer must refuse.
     unsafe { api::set_real::<Toy>(c, &vr, 1, &value) }
 }
 
@@ -302,6 +345,7 @@ fn bad_pointers_and_values_are_errors_not_crashes() {
     let c = initialized("pointers");
     let mut v = 0.0;
     assert_eq!(
+        // SAFETY: live handles and arrays of the stated length, or a bad handle the layer must refuse.
         unsafe { api::get_real::<Toy>(c, std::ptr::null(), 1, &mut v) },
         Status::Error
     );
@@ -355,6 +399,7 @@ fn instantiate_refuses_bad_arguments() {
         (name.as_ptr(), 1, guid.as_ptr(), std::ptr::null(), ""),
     ];
     for (n, kind, g, functions, message) in cases {
+        // SAFETY: live handles and arrays of the stated length, or a bad handle the layer must refuse.
         let c = unsafe { api::instantiate::<Toy>(n, kind, g, std::ptr::null(), functions, 0, 0) };
         assert!(c.is_null(), "{message}");
         if !message.is_empty() {
@@ -374,11 +419,12 @@ fn messages_are_printf_safe() {
     let vr = 1u32;
     let bad = f64::INFINITY;
     assert_eq!(
+        // SAFETY: live handles and arrays of the stated length, or a bad handle the layer must refuse.
         unsafe { api::set_real::<Toy>(c, &vr, 1, &bad) },
         Status::Error
     );
     // A message with '%' in it: the model's own error text goes through the same path.
-    let text = quadleg::fmi2::instance::printf_safe("100% of %s");
+    let text = quadleg_fmi::instance::printf_safe("100% of %s");
     assert_eq!(text.to_str().unwrap(), "100%% of %%s");
     api::free_instance::<Toy>(c);
 }
@@ -389,6 +435,7 @@ fn fmu_states_restore_and_serialize() {
     assert_eq!(api::do_step::<Toy>(c, 0.0, 0.25, 1), Status::Ok);
     let mut state = std::ptr::null_mut();
     assert_eq!(
+        // SAFETY: live handles and arrays of the stated length, or a bad handle the layer must refuse.
         unsafe { api::get_fmu_state::<Toy>(c, &mut state) },
         Status::Ok
     );
@@ -404,17 +451,20 @@ fn fmu_states_restore_and_serialize() {
 
     let mut size = 0usize;
     assert_eq!(
+        // SAFETY: live handles and arrays of the stated length, or a bad handle the layer must refuse.
         unsafe { api::serialized_fmu_state_size::<Toy>(c, state, &mut size) },
         Status::Ok
     );
     let mut bytes = vec![0 as c_char; size];
     assert_eq!(
+        // SAFETY: live handles and arrays of the stated length, or a bad handle the layer must refuse.
         unsafe { api::serialize_fmu_state::<Toy>(c, state, bytes.as_mut_ptr(), size) },
         Status::Ok
     );
     let fresh = instantiate("states-fresh");
     let mut restored = std::ptr::null_mut();
     assert_eq!(
+        // SAFETY: live handles and arrays of the stated length, or a bad handle the layer must refuse.
         unsafe { api::deserialize_fmu_state::<Toy>(fresh, bytes.as_ptr(), size, &mut restored) },
         Status::Ok
     );
@@ -426,17 +476,20 @@ fn fmu_states_restore_and_serialize() {
     let junk = [7 as c_char; 16];
     let mut none = std::ptr::null_mut();
     assert_eq!(
+        // SAFETY: live handles and arrays of the stated length, or a bad handle the layer must refuse.
         unsafe { api::deserialize_fmu_state::<Toy>(fresh, junk.as_ptr(), junk.len(), &mut none) },
         Status::Error
     );
     assert_eq!(api::reset::<Toy>(fresh), Status::Ok);
     assert_eq!(
+        // SAFETY: live handles and arrays of the stated length, or a bad handle the layer must refuse.
         unsafe { api::free_fmu_state::<Toy>(c, &mut state) },
         Status::Ok
     );
     assert!(state.is_null());
     let mut dead = restored;
     assert_eq!(
+        // SAFETY: live handles and arrays of the stated length, or a bad handle the layer must refuse.
         unsafe { api::free_fmu_state::<Toy>(fresh, &mut restored) },
         Status::Ok
     );
@@ -450,4 +503,169 @@ fn fmu_states_restore_and_serialize() {
     let _ = dead;
     api::free_instance::<Toy>(c);
     api::free_instance::<Toy>(fresh);
+}
+
+#[test]
+fn instances_and_states_are_never_confused() {
+    let c = initialized("mixups");
+    let mut state = std::ptr::null_mut();
+    assert_eq!(
+        // SAFETY: live handles and arrays of the stated length, or a bad handle the layer must refuse.
+        unsafe { api::get_fmu_state::<Toy>(c, &mut state) },
+        Status::Ok
+    );
+    // A state where an instance belongs: an error on the owner's logger.
+    assert_eq!(api::do_step::<Toy>(state, 0.0, 0.1, 1), Status::Error);
+    assert!(last_message("mixups").contains("fmi2DoStep: the instance argument is an FMU state"));
+    // An instance where a state belongs.
+    assert_eq!(api::set_fmu_state::<Toy>(c, c), Status::Error);
+    assert!(last_message("mixups").contains("is an instance, not an FMU state"));
+    assert_eq!(api::reset::<Toy>(c), Status::Ok);
+    let mut c2 = c;
+    assert_eq!(
+        // SAFETY: live handles and arrays of the stated length, or a bad handle the layer must refuse.
+        unsafe { api::free_fmu_state::<Toy>(c, &mut c2) },
+        Status::Error
+    );
+    assert_eq!(c2, c, "the host's instance variable is left alone");
+    assert_eq!(api::reset::<Toy>(c), Status::Ok);
+    let mut slot = c;
+    assert_eq!(
+        // SAFETY: live handles and arrays of the stated length, or a bad handle the layer must refuse.
+        unsafe { api::get_fmu_state::<Toy>(c, &mut slot) },
+        Status::Error,
+        "*FMUstate is an instance"
+    );
+    assert_eq!(slot, c);
+    assert_eq!(api::reset::<Toy>(c), Status::Ok);
+    // FreeInstance of a state is ignored; the instance and the state live on.
+    api::free_instance::<Toy>(state);
+    assert!(last_message("mixups").contains("fmi2FreeInstance (ignored)"));
+    assert_eq!(api::set_fmu_state::<Toy>(c, state), Status::Ok);
+    assert_eq!(api::do_step::<Toy>(c, 0.0, 0.1, 1), Status::Ok);
+    // Freeing the instance frees its states: afterwards both are dead handles.
+    api::free_instance::<Toy>(c);
+    assert_eq!(api::do_step::<Toy>(state, 0.0, 0.1, 1), Status::Error);
+    assert_eq!(api::do_step::<Toy>(c, 0.0, 0.1, 1), Status::Error);
+}
+
+#[test]
+fn statuses_escalate_in_one_place() {
+    let c = initialized("escalate");
+    assert_eq!(set(c, 1, 5.0), Status::Ok);
+    assert_eq!(api::do_step::<Toy>(c, 0.0, 0.1, 1), Status::Warning);
+    let (status, m) = messages_for("escalate").pop().unwrap();
+    assert_eq!(status, Status::Warning);
+    assert_eq!(m, "fmi2DoStep: x is five");
+
+    assert_eq!(set(c, 1, 7.0), Status::Ok);
+    assert_eq!(api::do_step::<Toy>(c, 0.1, 0.1, 1), Status::Discard);
+    assert!(last_message("escalate").contains("seven is not a step"));
+    assert_eq!(
+        get(c, 2),
+        (Status::Ok, 7.0 * 0.1),
+        "a discarded step did nothing"
+    );
+    assert_eq!(set(c, 1, 1.0), Status::Ok, "and left the instance usable");
+    assert_eq!(api::do_step::<Toy>(c, 0.1, 0.1, 1), Status::Ok);
+
+    assert_eq!(set(c, 1, 666.0), Status::Ok);
+    assert_eq!(api::do_step::<Toy>(c, 0.2, 0.1, 1), Status::Fatal);
+    assert_eq!(
+        get(c, 1).0,
+        Status::Error,
+        "after Fatal nothing but FreeInstance"
+    );
+    assert_eq!(api::reset::<Toy>(c), Status::Error);
+    assert!(last_message("escalate").contains("not allowed in the Fatal state"));
+    api::free_instance::<Toy>(c);
+}
+
+#[test]
+fn ranges_enumerations_and_tolerances_are_checked_by_the_layer() {
+    let c = instantiate("ranges");
+    assert_eq!(set(c, 1, 1000.0), Status::Error, "an open upper bound");
+    assert!(
+        last_message("ranges").contains("`x` = 1000 is out of range: it must lie in (-∞, 1000)")
+    );
+    assert_eq!(api::reset::<Toy>(c), Status::Ok);
+    let vr = 3u32;
+    for bad in [0, 3, -1] {
+        assert_eq!(
+            // SAFETY: live handles and arrays of the stated length, or a bad handle the layer must refuse.
+            unsafe { api::set_integer::<Toy>(c, &vr, 1, &bad) },
+            Status::Error
+        );
+        assert!(last_message("ranges").contains(&format!(
+            "`mode` = {bad} is not an item of Mode: slow = 1, fast = 2"
+        )));
+        assert_eq!(api::reset::<Toy>(c), Status::Ok);
+    }
+    assert_eq!(
+        // SAFETY: a live instance and one-element arrays.
+        unsafe { api::set_integer::<Toy>(c, &vr, 1, &2) },
+        Status::Ok
+    );
+    // Nothing is set unless every value is valid.
+    let vrs = [1u32, 1];
+    let values = [3.0, f64::NAN];
+    assert_eq!(
+        // SAFETY: live handles and arrays of the stated length, or a bad handle the layer must refuse.
+        unsafe { api::set_real::<Toy>(c, vrs.as_ptr(), 2, values.as_ptr()) },
+        Status::Error
+    );
+    assert_eq!(api::reset::<Toy>(c), Status::Ok);
+    for tol in [f64::NAN, -1e-6, f64::INFINITY] {
+        assert_eq!(
+            api::setup_experiment::<Toy>(c, 1, tol, 0.0, 0, 0.0),
+            Status::Error,
+            "{tol}"
+        );
+        assert!(last_message("ranges").contains("tolerance"));
+        assert_eq!(api::reset::<Toy>(c), Status::Ok);
+    }
+    assert_eq!(
+        api::setup_experiment::<Toy>(c, 0, f64::NAN, 0.0, 0, 0.0),
+        Status::Ok,
+        "an undefined tolerance is ignored, as FMI 2.0 says"
+    );
+    api::free_instance::<Toy>(c);
+}
+
+#[test]
+fn the_description_is_typed_and_reads_back() {
+    let xml = Toy::info().xml();
+    let md = quadleg_fmi::xml::parse(&xml).unwrap();
+    assert_eq!(md.guid, Toy::info().guid());
+    assert_eq!(md.model_variables.variables.len(), 3);
+    assert_eq!(
+        md.model_variables.variables[2].element,
+        quadleg_fmi::xml::Element::Enumeration {
+            declared_type: "Mode".into(),
+            start: Some(1)
+        }
+    );
+    let items = &md.type_definitions.types[0].enumeration.items;
+    assert_eq!(items.len(), 2);
+    assert_eq!((items[1].name.as_str(), items[1].value), ("fast", 2));
+    assert_eq!(md.model_structure.outputs.unknowns[0].index, 2);
+    // Written again from what was read, it is the same text.
+    assert_eq!(quadleg_fmi::xml::to_string(&md), xml);
+}
+
+#[test]
+fn the_function_table_names_every_function_once() {
+    let names: std::collections::HashSet<_> =
+        quadleg_fmi::functions::ALL.iter().map(|f| f.name).collect();
+    assert_eq!(names.len(), 34);
+    assert!(
+        quadleg_fmi::functions::DO_STEP
+            .mask
+            .allows(quadleg_fmi::State::StepComplete)
+    );
+    assert!(
+        !quadleg_fmi::functions::DO_STEP
+            .mask
+            .allows(quadleg_fmi::State::Fatal)
+    );
 }

@@ -3,10 +3,10 @@
 
 use std::ffi::{CStr, c_char};
 
-use quadleg::fmi2::Model;
 use quadleg::model::LegController;
 use quadleg::model::host::{Instance, vr};
 use quadleg::{ClosedLoop, Config, ControllerKind};
+use quadleg_fmi::Model;
 
 unsafe extern "C" {
     fn fmi2GetTypesPlatform() -> *const c_char;
@@ -39,6 +39,7 @@ fn study_numbers(kind: ControllerKind) -> (f64, f64) {
 
 #[test]
 fn platform_and_version() {
+    // SAFETY: both return pointers to static NUL-terminated strings.
     unsafe {
         assert_eq!(CStr::from_ptr(fmi2GetTypesPlatform()), c"default");
         assert_eq!(CStr::from_ptr(fmi2GetVersion()), c"2.0");
@@ -73,5 +74,56 @@ fn the_shipped_model_description_is_generated_from_the_table() {
         shipped == quadleg::model::model_description(),
         "modelDescription/modelDescription.xml is stale: run `cargo xtask fmu` and commit it"
     );
-    assert!(shipped.contains(&LegController::info().guid()));
+    assert!(shipped.contains(LegController::info().guid()));
+}
+
+#[test]
+fn every_parameter_is_an_fmu_variable_and_its_docs_table_is_current() {
+    quadleg::model::variables::parameters_are_all_variables().unwrap();
+    let shipped = include_str!("../../docs/parameters.md");
+    assert!(
+        shipped == quadleg::config::params::markdown(),
+        "docs/parameters.md is stale: run `cargo xtask fmu` and commit it"
+    );
+}
+
+/// One range per parameter: just outside it, the scenario loader and the FMU both
+/// refuse the value; at the default both accept it.
+#[test]
+fn the_scenario_and_the_fmu_share_each_range() {
+    use quadleg::config::params::{Field, PARAMS};
+    for p in PARAMS {
+        let outside: Vec<f64> = [
+            p.range
+                .min
+                .map(|b| if b.inclusive { b.value - 1e-3 } else { b.value }),
+            p.range
+                .max
+                .map(|b| if b.inclusive { b.value + 1.0 } else { b.value }),
+        ]
+        .into_iter()
+        .flatten()
+        .collect();
+        let fmi = p.fmi_names()[0].clone();
+        for x in outside {
+            let mut config = Config::default();
+            let mut c = config.clone();
+            match p.field {
+                Field::Real(get) => *get(&mut c) = x,
+                Field::Count(get) => *get(&mut c) = x.max(0.0) as u32,
+                Field::Vec3(get) | Field::Joints(get) => get(&mut c)[0] = x,
+                Field::Link(get) => *get(&mut c.leg.links[0]) = x,
+            }
+            config = c;
+            let e = config.validate().unwrap_err().to_string();
+            assert!(e.contains("must lie in"), "{}: {x}: {e}", p.key);
+            let fmu = Instance::new("range").unwrap();
+            let refused = match p.field {
+                Field::Count(_) => fmu.set_integer(&fmi, x as i32),
+                _ => fmu.set_real(&fmi, x),
+            };
+            assert!(refused.is_err(), "the FMU took {fmi} = {x}");
+        }
+    }
+    Config::default().validate().unwrap();
 }

@@ -127,6 +127,7 @@ class Slave:
         # FMU2Slave.freeInstance also unloads the library; keep it loaded for
         # the other instances of the session.
         self.fmu.fmi2FreeInstance(self.fmu.component)
+        self.fmu.component = None
 
 
 @pytest.fixture

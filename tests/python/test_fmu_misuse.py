@@ -61,10 +61,14 @@ def test_unknown_value_references(slave):
 @pytest.mark.parametrize("name,value,message", [
     ("tj.Kp[1]", math.nan, "`tj.Kp[1]` = NaN is not a finite number"),
     ("atj.omega_n", math.inf, "is not a finite number"),
-    ("tj.Kd[2]", -7.0, "`tj.Kd[2]` = -7 is below its minimum 0"),
-    ("control_period", 0.0, "`control_period` must be greater than zero"),
-    ("control_period", -1e-3, "below its minimum 0"),
-    ("mass_uncertainty", -1.0, "must be greater than -1"),
+    ("tj.Kd[2]", -7.0, "`tj.Kd[2]` = -7 is out of range: it must lie in [0, ∞)"),
+    ("control_period", 0.0, "`control_period` = 0 is out of range: it must lie in [1e-5, 1]"),
+    ("control_period", -1e-3, "it must lie in [1e-5, 1]"),
+    ("control_period", 1e-300, "it must lie in [1e-5, 1]"),
+    ("path.duration", 1e15, "`path.duration` = 1e15 is out of range: it must lie in (0, 3600]"),
+    ("smc.Phi", 0.0, "`smc.Phi` = 0 is out of range: it must lie in (0, ∞)"),
+    ("mass_uncertainty", -1.0, "`mass_uncertainty` = -1 is out of range: it must lie in (-1, ∞)"),
+    ("shm_timeout", 1e9, "`shm_timeout` = 1e9 is out of range: it must lie in (0, 60]"),
     ("deviation[1]", math.nan, "not a finite number"),
 ])
 def test_bad_parameter_values(slave, name, value, message):
@@ -81,9 +85,32 @@ def test_bad_parameter_values(slave, name, value, message):
 
 def test_bad_enumeration_and_integer_values(slave):
     s = slave().instantiate()
-    fails(s, s.fmu.setInteger, [s.vr["controller"]], [4], message="4 is not a controller")
+    fails(s, s.fmu.setInteger, [s.vr["controller"]], [4], message="`controller` = 4 is not an item of Controller: SMC = 1, TJ = 2, ATJ = 3")
     s.fmu.reset()
-    fails(s, s.fmu.setInteger, [s.vr["plant_substeps"]], [0], message="plant_substeps must be at least 1")
+    fails(s, s.fmu.setInteger, [s.vr["plant"]], [4], message="`plant` = 4 is not an item of PlantMode: embedded = 1, external = 2, shm = 3")
+    s.fmu.reset()
+    fails(s, s.fmu.setInteger, [s.vr["plant_substeps"]], [0], message="`plant_substeps` = 0 is out of range: it must lie in [1, 100]")
+    s.fmu.reset()
+    fails(s, s.fmu.setInteger, [s.vr["plant_substeps"]], [2**31 - 1], message="it must lie in [1, 100]")
+    s.fmu.reset()
+    fails(s, s.fmu.setInteger, [s.vr["max_step_ticks"]], [0], message="`max_step_ticks` = 0 is out of range")
+
+
+@pytest.mark.parametrize("tolerance", [math.nan, -1e-6, math.inf])
+def test_a_defined_tolerance_must_be_a_usable_number(slave, tolerance):
+    s = slave().instantiate()
+    fails(s, s.fmu.setupExperiment, tolerance, 0.0, None, message="must be a finite number not below zero")
+
+
+@pytest.mark.parametrize("h", [1e300, 1.7976931348623157e308, 1e6])
+def test_a_step_beyond_max_step_ticks_fails_at_once_and_names_the_limit(slave, h):
+    s = slave().start(stop_time=None)
+    fails(s, s.fmu.doStep, 0.0, h, message="one step may take at most max_step_ticks = 100000")
+
+
+def test_a_step_past_the_stop_time_is_refused_first(slave):
+    s = slave().start(stop_time=3.0)
+    fails(s, s.fmu.doStep, 0.0, 1e300, message="a step to t = 1e300 s would pass the stop time 3 s")
 
 
 def test_nan_inputs_in_external_mode(slave):

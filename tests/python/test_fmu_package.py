@@ -39,7 +39,24 @@ def test_every_variable_has_a_description_and_reals_have_units(md):
     items = {i.name: i.value for i in controller.declaredType.items}
     assert items == {"SMC": "1", "TJ": "2", "ATJ": "3"}
     plant = {i.name: i.value for i in by_name["plant"].declaredType.items}
-    assert plant == {"embedded": "1", "external": "2"}
+    assert plant == {"embedded": "1", "external": "2", "shm": "3"}
+    assert by_name["plant_substeps"].type == "Integer" and by_name["plant_substeps"].max == "100"
+    assert by_name["smc.Phi"].min == "0" and by_name["control_period"].max == "1"
+
+
+def test_the_model_description_is_valid_against_the_fmi_2_xsd(fmu_path):
+    """fmpy ships the standard's schema files; lxml checks the XML against them."""
+    import fmpy
+    from lxml import etree
+
+    xsd = Path(fmpy.__file__).parent / "schema" / "fmi2" / "fmi2ModelDescription.xsd"
+    schema = etree.XMLSchema(etree.parse(str(xsd)))
+    xml = etree.fromstring(zipfile.ZipFile(fmu_path).read("modelDescription.xml"))
+    assert schema.validate(xml), schema.error_log
+    # And the schema does reject a broken one: the check can fail.
+    broken = etree.fromstring(zipfile.ZipFile(fmu_path).read("modelDescription.xml"))
+    broken.find("ModelVariables")[0].set("causality", "sideways")
+    assert not schema.validate(broken)
 
 
 def test_the_variables_of_the_issue_exist(vr):

@@ -14,7 +14,9 @@ const USAGE: &str = "usage: cargo xtask <command>
 commands:
   test    format check, clippy, every Rust test, then the Python tests
   fmu     build and package target/fmu/QuadLegController.fmu
-  bench   every criterion benchmark, then fmpy's full-run benchmark";
+  bench   every criterion benchmark, then fmpy's full-run benchmark
+  fuzz N  N seeded random FMI call sequences against the FMU, each in its own
+          process (`cargo xtask test` runs 300)";
 
 fn main() -> ExitCode {
     let args: Vec<String> = env::args().skip(1).collect();
@@ -22,6 +24,7 @@ fn main() -> ExitCode {
         Some("test") => test(),
         Some("bench") => bench(),
         Some("fmu") => fmu().map(|path| println!("xtask: wrote {}", path.display())),
+        Some("fuzz") => fuzz(args.get(1).map_or("5000", String::as_str)),
         Some("-h" | "--help") => {
             println!("{USAGE}");
             Ok(())
@@ -127,6 +130,26 @@ fn processes(examples: bool) -> Result {
     run(&mut cmd)
 }
 
+/// The hostile-host test's random sequences, `n` of them.
+fn fuzz(n: &str) -> Result {
+    n.parse::<u64>()
+        .map_err(|_| format!("fuzz takes a number of sequences, not `{n}`"))?;
+    run(cargo()
+        .args([
+            "test",
+            "--release",
+            "--package",
+            "quadleg-fmu",
+            "--test",
+            "hostile_host",
+            "--",
+            "--exact",
+            "random_call_sequences_never_crash_or_hang",
+            "--nocapture",
+        ])
+        .env("QUADLEG_FUZZ_SEQUENCES", n))
+}
+
 fn bench() -> Result {
     run(cargo().args(["bench", "--workspace"]))?;
     let fmu = fmu()?;
@@ -170,6 +193,16 @@ fn venv() -> Result<PathBuf> {
     Ok(python)
 }
 
+/// Writes `text` to the tracked file `path` when it differs, and says so.
+fn refresh(path: &Path, text: &str) -> Result {
+    if fs::read_to_string(path).ok().as_deref() != Some(text) {
+        fs::create_dir_all(path.parent().expect("has a parent")).map_err(|e| e.to_string())?;
+        fs::write(path, text).map_err(|e| e.to_string())?;
+        eprintln!("xtask: regenerated {} (commit it)", path.display());
+    }
+    Ok(())
+}
+
 /// The FMU's name: modelIdentifier, binary name and archive name.
 const MODEL_IDENTIFIER: &str = "QuadLegController";
 
@@ -194,15 +227,17 @@ fn fmu() -> Result<PathBuf> {
         .args(["fmu-files", "--out"])
         .arg(&staging))?;
 
-    // The shipped model description is generated; keep the tracked copy current.
+    // The shipped model description and the parameter table are generated; keep
+    // the tracked copies current.
     let generated =
         fs::read_to_string(staging.join("modelDescription.xml")).map_err(|e| e.to_string())?;
-    let shipped = root.join("modelDescription").join("modelDescription.xml");
-    if fs::read_to_string(&shipped).ok().as_deref() != Some(generated.as_str()) {
-        fs::create_dir_all(shipped.parent().expect("has a parent")).map_err(|e| e.to_string())?;
-        fs::write(&shipped, &generated).map_err(|e| e.to_string())?;
-        eprintln!("xtask: regenerated {} (commit it)", shipped.display());
-    }
+    refresh(
+        &root.join("modelDescription/modelDescription.xml"),
+        &generated,
+    )?;
+    let parameters =
+        fs::read_to_string(staging.join("parameters.md")).map_err(|e| e.to_string())?;
+    refresh(&root.join("docs/parameters.md"), &parameters)?;
 
     let so = fs::read(release.join("libquadleg.so"))
         .map_err(|e| format!("the FMU library was not built: {e}"))?;
