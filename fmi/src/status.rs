@@ -103,4 +103,9 @@ impl Log {
     pub fn warn(&mut self, message: impl Into<String>) {
         self.warnings.push(message.into());
     }
+
+    /// The warnings raised so far.
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
+    }
 }

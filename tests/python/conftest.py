@@ -236,3 +236,15 @@ def zenoh_client(port):
     conf.insert_json5("connect/endpoints", f'["tcp/127.0.0.1:{port}"]')
     conf.insert_json5("scouting/multicast/enabled", "false")
     return zenoh.open(conf)
+
+
+@pytest.fixture
+def cpu_load():
+    """Two CPU-bound processes (`stress-ng --cpu 2`) for as long as the test runs,
+    stopped by their PID. `cargo xtask test` installs stress-ng when it is missing."""
+    import signal
+
+    proc = subprocess.Popen(["stress-ng", "--cpu", "2", "--quiet", "--timeout", "600s"])
+    yield proc
+    proc.send_signal(signal.SIGTERM)
+    proc.wait(timeout=10)

@@ -70,6 +70,16 @@ def drain(subscriber, into):
 
 @pytest.mark.parametrize("mode", ["embedded", "external", "shm"])
 def test_a_host_with_its_own_iceoryx2_node_keeps_it_and_gets_every_sample(slave, plant, mode):
+    check_coexistence(slave, plant, mode)
+
+
+def test_coexistence_holds_with_both_cores_busy(slave, plant, cpu_load):
+    """The same shm run, unpaced, while stress-ng keeps both cores busy."""
+    check_coexistence(slave, plant, "shm")
+    assert cpu_load.poll() is None, "the load ran throughout"
+
+
+def check_coexistence(slave, plant, mode):
     assert ctypes.sizeof(Telemetry) == 264
     leg = unique_leg("coexist")
     if mode == "shm":

@@ -84,6 +84,7 @@ fn test() -> Result {
     let fmu = fmu()?;
     processes(false)?;
     let python = venv()?;
+    debian(&[("stress-ng", "stress-ng")])?;
     let target = fmu
         .parent()
         .and_then(Path::parent)
@@ -162,6 +163,28 @@ fn bench() -> Result {
     run(Command::new(&python)
         .arg("tests/python/bench_bridge.py")
         .current_dir(root()))
+}
+
+/// Installs the Debian packages whose commands the tests run, when a command is
+/// missing: (command, package) pairs.
+fn debian(needed: &[(&str, &str)]) -> Result {
+    let on_path = |cmd: &str| {
+        env::var_os("PATH").is_some_and(|p| env::split_paths(&p).any(|d| d.join(cmd).is_file()))
+    };
+    let missing: Vec<&str> = needed
+        .iter()
+        .filter(|(cmd, _)| !on_path(cmd))
+        .map(|(_, pkg)| *pkg)
+        .collect();
+    if missing.is_empty() {
+        return Ok(());
+    }
+    eprintln!("xtask: installing Debian packages {missing:?}");
+    run(Command::new("apt-get").args(["update", "-qq"]))?;
+    run(Command::new("apt-get")
+        .args(["install", "-y", "-qq", "--no-install-recommends"])
+        .args(&missing)
+        .env("DEBIAN_FRONTEND", "noninteractive"))
 }
 
 /// The test virtual environment `.venv/`, created and filled from

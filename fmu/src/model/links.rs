@@ -43,14 +43,27 @@ impl Default for ShmSettings {
 }
 
 /// Locks a shared port, recovering it after a panic elsewhere.
-pub fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+pub fn lock<T: ?Sized>(m: &Mutex<T>) -> MutexGuard<'_, T> {
     m.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
+/// Where telemetry samples go: the iceoryx2 publisher, or in tests a stand-in that
+/// fails on purpose, since iceoryx2 gives no way to make a send fail on demand.
+pub trait TelemetrySink: Send {
+    fn publish(&mut self, sample: Telemetry) -> Result<(), String>;
+}
+
+impl TelemetrySink for TelemetryPublisher {
+    #[inline]
+    fn publish(&mut self, sample: Telemetry) -> Result<(), String> {
+        TelemetryPublisher::publish(self, sample)
+    }
 }
 
 #[derive(Clone, Default)]
 pub struct Links {
     pub plant: Option<Arc<Mutex<PlantLink>>>,
-    telemetry: Option<Arc<Mutex<TelemetryPublisher>>>,
+    pub(crate) telemetry: Option<Arc<Mutex<dyn TelemetrySink>>>,
 }
 
 impl fmt::Debug for Links {
@@ -88,7 +101,9 @@ impl Links {
     pub fn open_telemetry(&mut self, shm: &ShmSettings) -> Result<(), String> {
         if self.telemetry.is_none() {
             let leg = LegName::new(&shm.leg)?;
-            self.telemetry = Some(Arc::new(Mutex::new(TelemetryPublisher::new(&leg)?)));
+            let publisher: Arc<Mutex<dyn TelemetrySink>> =
+                Arc::new(Mutex::new(TelemetryPublisher::new(&leg)?));
+            self.telemetry = Some(publisher);
         }
         Ok(())
     }

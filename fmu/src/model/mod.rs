@@ -422,3 +422,36 @@ quadleg_fmi::export_fmi2!(LegController);
 pub fn model_description() -> String {
     variables::info().xml()
 }
+
+#[cfg(test)]
+mod tests {
+    use std::sync::{Arc, Mutex};
+
+    use quadleg_fmi::{Log, Model};
+    use quadleg_plant::ipc::Telemetry;
+
+    use super::LegController;
+    use super::links::TelemetrySink;
+
+    struct Broken;
+
+    impl TelemetrySink for Broken {
+        fn publish(&mut self, _: Telemetry) -> Result<(), String> {
+            Err("telemetry send failed: ExceedsMaxLoans".into())
+        }
+    }
+
+    #[test]
+    fn failed_telemetry_is_counted_and_warned_about_once() {
+        let mut m = LegController::new();
+        m.exit_initialization(&mut Log::default()).unwrap();
+        m.links.telemetry = Some(Arc::new(Mutex::new(Broken)));
+        let mut log = Log::default();
+        m.do_step(0.0, 3e-3, &mut log).unwrap();
+        m.do_step(3e-3, 2e-3, &mut log).unwrap();
+        assert_eq!(m.telemetry_failures, 5, "every lost sample is counted");
+        assert_eq!(log.warnings().len(), 1, "and the first one is logged");
+        assert!(log.warnings()[0].contains("ExceedsMaxLoans"));
+        assert!(log.warnings()[0].contains("telemetry_failures"));
+    }
+}
