@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadLegController" guid="{6f319ea2-8605-5dcd-8566-0d82f06f6720}" description="SMC, TJ and ATJ trajectory tracking for a 3-DOF quadruped leg (Shojaei, Rahmanei and Sadati), with an optional embedded RK4 plant" version="0.1.0" generationTool="quadleg 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuadLegController" guid="{895a95dd-3e27-53d1-980f-d513550a7693}" description="SMC, TJ and ATJ trajectory tracking for a 3-DOF quadruped leg (Shojaei, Rahmanei and Sadati), with an optional embedded RK4 plant" version="0.1.0" generationTool="quadleg 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="QuadLegController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -424,7 +424,7 @@
       <Real unit="s" displayUnit="ms" min="0" max="1" start="0.0002"/>
     </ScalarVariable>
     <ScalarVariable name="max_step_ticks" valueReference="115" causality="parameter" variability="fixed" initial="exact" description="The most control periods one doStep may take; a longer step is an error, so every call returns in bounded time">
-      <Integer min="1" max="10000000" start="1000000"/>
+      <Integer min="1" max="1000000" start="100000"/>
     </ScalarVariable>
     <ScalarVariable name="telemetry_failures" valueReference="116" causality="output" variability="discrete" initial="calculated" description="Telemetry samples that could not be published since instantiation (the first failure is also logged as a warning)">
       <Integer/>

@@ -338,9 +338,12 @@ fn unbounded_calls_fail_at_once_naming_the_limit() {
     for (which, expected) in [
         (
             "h_1e300",
-            "one step may take at most max_step_ticks = 100000",
+            "one step may take at most max_step_ticks = 100000 control periods",
         ),
-        ("h_max", "one step may take at most max_step_ticks = 100000"),
+        (
+            "h_max",
+            "one step may take at most max_step_ticks = 100000 control periods",
+        ),
         (
             "h_much_longer_than_the_path",
             "one step may take at most max_step_ticks",

@@ -105,7 +105,7 @@ def test_a_defined_tolerance_must_be_a_usable_number(slave, tolerance):
 @pytest.mark.parametrize("h", [1e300, 1.7976931348623157e308, 1e6])
 def test_a_step_beyond_max_step_ticks_fails_at_once_and_names_the_limit(slave, h):
     s = slave().start(stop_time=None)
-    fails(s, s.fmu.doStep, 0.0, h, message="one step may take at most max_step_ticks = 100000")
+    fails(s, s.fmu.doStep, 0.0, h, message="one step may take at most max_step_ticks = 100000 control periods")
 
 
 def test_a_step_past_the_stop_time_is_refused_first(slave):

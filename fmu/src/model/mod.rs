@@ -13,7 +13,7 @@ use quadleg_plant::kinematics::fk;
 use quadleg_plant::{Leg, State, Vec3};
 use serde::{Deserialize, Serialize};
 
-use quadleg_fmi::{Enumeration, Log, Model, ModelInfo, Result as ModelResult};
+use quadleg_fmi::{Enumeration, Log, Model, ModelInfo, Number, Result as ModelResult};
 
 use crate::config::Config;
 use crate::control::{AnyController, Command, Controller, ControllerKind};
@@ -361,7 +361,10 @@ impl Model for LegController {
         let too_long = ratio.is_nan() || ratio > f64::from(self.max_step_ticks) + 0.5;
         if too_long {
             return Err(format!(
-                "communicationStepSize = {step} s is {ratio:e} control periods of {period} s; one step may take at most max_step_ticks = {}",
+                "communicationStepSize = {} s is {} control periods of {} s; one step may take at most max_step_ticks = {} control periods",
+                Number(step),
+                Number(ratio),
+                Number(period),
                 self.max_step_ticks
             )
             .into());

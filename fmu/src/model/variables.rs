@@ -27,8 +27,8 @@ const AXES: [&str; 3] = ["x", "y", "z"];
 
 /// The most control ticks one doStep may take, and the default: they bound a
 /// step's work whatever the host asks (h = 1e300 is refused, not run).
-pub const MAX_STEP_TICKS: i32 = 10_000_000;
-pub const DEFAULT_STEP_TICKS: i32 = 1_000_000;
+pub const MAX_STEP_TICKS: i32 = 1_000_000;
+pub const DEFAULT_STEP_TICKS: i32 = 100_000;
 
 fn units() -> Vec<Unit> {
     let u = |name, kg, m, s, rad, display: &[(&'static str, f64)]| Unit {
