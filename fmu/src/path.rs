@@ -36,17 +36,24 @@ impl TimeLaw {
         v * self.duration - v * v / self.acceleration
     }
 
-    /// (s, ṡ, s̈) at time t; before 0 the path waits at its start, after t_f at its end.
+    /// (s, ṡ, s̈) at time t; before 0 the path waits at its start, from t_f on at
+    /// its end.
+    ///
+    /// At a breakpoint (0, t_a, t_f − t_a, t_f) each value is right-continuous: it
+    /// is the value of the interval that begins there, the one a zero-order-hold
+    /// torque computed at that instant acts over (MODEL.md §3). So s̈(0) = a,
+    /// s̈(t_a) = 0, s̈(t_f − t_a) = −a and s̈(t_f) = 0. s and ṡ are continuous, so
+    /// only s̈ depends on the rule.
     pub fn eval(&self, t: f64) -> (f64, f64, f64) {
         let (a, ta, tf) = (self.acceleration, self.accel_time, self.duration);
         let v = self.cruise_speed();
-        if t <= 0.0 {
+        if t < 0.0 {
             (0.0, 0.0, 0.0)
-        } else if t <= ta {
+        } else if t < ta {
             (0.5 * a * t * t, a * t, a)
-        } else if t <= tf - ta {
+        } else if t < tf - ta {
             (v * t - v * v / (2.0 * a), v, 0.0)
-        } else if t <= tf {
+        } else if t < tf {
             let r = t - tf;
             (v * tf - v * v / a - 0.5 * a * r * r, -a * r, -a)
         } else {

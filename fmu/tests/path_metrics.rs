@@ -15,7 +15,8 @@ fn time_law_matches_eq28() {
         duration: 3.0,
     };
     assert!((law.total() - 0.125).abs() < 1e-15);
-    assert_eq!(law.eval(0.0), (0.0, 0.0, 0.0));
+    assert_eq!(law.eval(0.0), (0.0, 0.0, 0.1), "s̈(0) = a: right-continuous");
+    assert_eq!(law.eval(-1e-9), (0.0, 0.0, 0.0), "before 0 the path waits");
     let (s, sd, sdd) = law.eval(0.25);
     assert!((s - 0.5 * 0.1 * 0.0625).abs() < 1e-15 && (sd - 0.025).abs() < 1e-15 && sdd == 0.1);
     let (s, sd, sdd) = law.eval(1.5);
@@ -31,6 +32,33 @@ fn time_law_matches_eq28() {
             "t = {t}"
         );
         assert!(((b.0 - a.0) / (2.0 * h) - law.eval(t).1).abs() < 1e-6);
+    }
+}
+
+/// MODEL.md §3: at each breakpoint the piecewise values are those of the interval
+/// that begins there.
+#[test]
+fn the_time_law_is_right_continuous_at_its_four_breakpoints() {
+    let law = TimeLaw {
+        accel_time: 0.5,
+        acceleration: 0.1,
+        duration: 3.0,
+    };
+    let (a, v) = (0.1, 0.05);
+    for (t, sd, sdd) in [(0.0, 0.0, a), (0.5, v, 0.0), (2.5, v, -a), (3.0, 0.0, 0.0)] {
+        let (_, got_sd, got_sdd) = law.eval(t);
+        assert_eq!(got_sdd, sdd, "s̈({t})");
+        assert!((got_sd - sd).abs() < 1e-15, "ṡ({t}) = {got_sd}");
+        // The value just after the breakpoint agrees; just before, s̈ is the old one.
+        assert_eq!(law.eval(t + 1e-12).2, sdd, "s̈({t}+)");
+    }
+    assert_eq!(law.eval(0.5 - 1e-12).2, a);
+    assert_eq!(law.eval(2.5 - 1e-12).2, 0.0);
+    assert_eq!(law.eval(3.0 - 1e-12).2, -a);
+    // The control grid hits all four exactly at the default T = 1 ms.
+    for k in [0u32, 500, 2500, 3000] {
+        let t = f64::from(k) * 1e-3;
+        assert!([0.0, 0.5, 2.5, 3.0].contains(&t), "{t}");
     }
 }
 
