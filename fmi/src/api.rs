@@ -191,31 +191,31 @@ fn get_values<M: Model, T: Base, C>(
     Ok(Status::Ok)
 }
 
-/// Sets each of `vrs` to its value. Every value is checked before any is set, so a
-/// rejected call leaves the instance as it was.
+/// Sets each of `vrs` to `value(i)`. Every value is checked before any is set, so
+/// a rejected call leaves the instance as it was. Nothing is allocated: the second
+/// pass looks each variable up again, which is an index.
 fn set_values<M: Model, T: Base>(
     core: &mut Core<M>,
     vrs: &[ValueReference],
-    values: Vec<T>,
+    value: impl Fn(usize) -> T,
 ) -> CallResult {
     let state = core.snap.state;
-    let mut checked = Vec::with_capacity(vrs.len());
-    for (&vr, value) in vrs.iter().zip(&values) {
+    for (i, &vr) in vrs.iter().enumerate() {
         let (var, access) = find::<M, T>(vr)?;
         var.check_settable(state)?;
-        T::check(var, value)?;
+        let v = value(i);
+        T::check(var, &v)?;
         if let Some(check) = &access.check {
-            check(value).map_err(|e| Error::error(format!("`{}`: {e}", var.name)))?;
+            check(&v).map_err(|e| Error::error(format!("`{}`: {e}", var.name)))?;
         }
-        checked.push(
-            access
-                .set
-                .as_ref()
-                .expect("settable variables have setters"),
-        );
     }
-    for (set, value) in checked.into_iter().zip(values) {
-        set(&mut core.snap.model, value);
+    for (i, &vr) in vrs.iter().enumerate() {
+        let (_, access) = find::<M, T>(vr)?;
+        let set = access
+            .set
+            .as_ref()
+            .expect("settable variables have setters");
+        set(&mut core.snap.model, value(i));
     }
     core.snap.model.values_changed();
     Ok(Status::Ok)
@@ -541,7 +541,7 @@ pub unsafe fn set_real<M: Model>(
     guard::<M>(c, &f::SET_REAL, |_, core| {
         // SAFETY: the host promises n elements in each array.
         let (vrs, values) = unsafe { (array(vr, n, "vr")?, array(value, n, "value")?) };
-        set_values::<M, f64>(core, vrs, values.to_vec())
+        set_values::<M, f64>(core, vrs, |i| values[i])
     })
 }
 
@@ -556,7 +556,7 @@ pub unsafe fn set_integer<M: Model>(
     guard::<M>(c, &f::SET_INTEGER, |_, core| {
         // SAFETY: the host promises n elements in each array.
         let (vrs, values) = unsafe { (array(vr, n, "vr")?, array(value, n, "value")?) };
-        set_values::<M, i32>(core, vrs, values.to_vec())
+        set_values::<M, i32>(core, vrs, |i| values[i])
     })
 }
 
@@ -571,7 +571,7 @@ pub unsafe fn set_boolean<M: Model>(
     guard::<M>(c, &f::SET_BOOLEAN, |_, core| {
         // SAFETY: the host promises n elements in each array.
         let (vrs, values) = unsafe { (array(vr, n, "vr")?, array(value, n, "value")?) };
-        set_values::<M, bool>(core, vrs, values.iter().map(|&b| b != FALSE).collect())
+        set_values::<M, bool>(core, vrs, |i| values[i] != FALSE)
     })
 }
 
@@ -591,7 +591,7 @@ pub unsafe fn set_string<M: Model>(
             // SAFETY: each entry is a C string or NULL.
             texts.push(unsafe { string(p, "value[i]") }?.to_owned());
         }
-        set_values::<M, String>(core, vrs, texts)
+        set_values::<M, String>(core, vrs, |i| texts[i].clone())
     })
 }
 

@@ -8,6 +8,7 @@ mod error;
 pub mod metrics;
 pub mod model;
 pub mod path;
+pub mod port;
 pub mod sim;
 
 pub use config::Config;

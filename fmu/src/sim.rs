@@ -4,7 +4,7 @@
 //! bit for bit.
 
 use quadleg_plant::kinematics::{fk, ik};
-use quadleg_plant::{Plant, Vec3};
+use quadleg_plant::{Leg, Plant, State, Vec3};
 use serde::{Deserialize, Serialize};
 
 use crate::Error;
@@ -12,6 +12,7 @@ use crate::config::Config;
 use crate::control::{AnyController, Command, Controller, ControllerKind};
 use crate::metrics::Metrics;
 use crate::path::Path;
+use crate::port::{Advanced, PlantPort};
 
 /// Everything known about the loop at one control instant t_k.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -32,16 +33,23 @@ pub struct Sample {
     pub kd: Vec3,
 }
 
-/// Controller, plant and metrics, stepping together on the control grid.
+/// Controller, plant port and metrics, stepping together on the control grid.
+///
+/// This is the one control tick: the study, and the FMU in every plant mode, go
+/// through [`ClosedLoop::tick`]; only the port differs.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct ClosedLoop {
+pub struct ClosedLoop<P = Plant> {
     pub period: f64,
+    /// The nominal leg, for the foot's kinematics.
+    pub leg: Leg,
     pub path: Path,
-    pub plant: Plant,
+    pub port: P,
     pub controller: AnyController,
     pub metrics: Metrics,
     /// The latest sample: at t_k, before its torque is known.
     pub sample: Sample,
+    /// Whether `sample` has been observed; false while a port awaits its measurement.
+    pub observed: bool,
 }
 
 /// Checks that the leg can reach the desired path at every control instant.
@@ -65,28 +73,49 @@ pub fn initial_joints(config: &Config) -> Result<Vec3, Error> {
         .map_err(|e| Error::Config(format!("the initial foot position p_start + Δ: {e}")))
 }
 
-impl ClosedLoop {
-    /// Validates `config`, places the leg at rest at p_start + Δ and observes t_0.
+impl ClosedLoop<Plant> {
+    /// Validates `config`, places the embedded leg at rest at p_start + Δ and
+    /// observes t_0.
     pub fn new(config: &Config, kind: ControllerKind) -> Result<Self, Error> {
+        Self::with_port(config, kind, |config| {
+            let q0 = initial_joints(config)?;
+            Ok(Plant::new(&config.leg, &config.plant, q0)?)
+        })
+    }
+}
+
+impl<P: PlantPort> ClosedLoop<P> {
+    /// Validates `config`, builds the port from it, and observes t_0 if the port
+    /// already knows the state there.
+    pub fn with_port(
+        config: &Config,
+        kind: ControllerKind,
+        port: impl FnOnce(&Config) -> Result<P, Error>,
+    ) -> Result<Self, Error> {
         config.validate()?;
         check_path_reachable(config)?;
-        let q0 = initial_joints(config)?;
+        let port = port(config)?;
         let mut this = Self {
             period: config.control_period,
+            leg: config.leg,
             path: Path::new(&config.path),
-            plant: Plant::new(&config.leg, &config.plant, q0)?,
+            port,
             controller: AnyController::new(kind, config),
             metrics: Metrics::default(),
             sample: Sample::default(),
+            observed: false,
         };
-        this.observe(0);
+        if this.port.measured_at_start() {
+            this.observe(0);
+        }
         Ok(this)
     }
 
+    /// Takes the port's state as the sample at t_k.
     fn observe(&mut self, k: u64) {
         let t = k as f64 * self.period;
-        let (q, qd) = (self.plant.state.q, self.plant.state.qd);
-        let p = fk(&self.plant.leg, &q);
+        let State { q, qd } = self.port.measure();
+        let p = fk(&self.leg, &q);
         let p_d = self.path.eval(t).p;
         let e = p_d - p;
         self.metrics.observe(t, &e, &q);
@@ -100,31 +129,35 @@ impl ClosedLoop {
             e,
             ..Sample::default()
         };
+        self.observed = true;
     }
 
-    /// One control period: τ_k from the sample at t_k, RK4 to t_{k+1}, observe t_{k+1}.
+    /// One control period: observe t_k if the port's state arrived from outside,
+    /// τ_k from the sample at t_k, the port holds it to t_{k+1}, and observe t_{k+1}
+    /// when the port already knows it.
     ///
     /// Returns the completed sample at t_k, now with its torque and gains.
     #[inline]
     pub fn tick(&mut self) -> Result<Sample, Error> {
-        self.tick_with(|plant, tau, period| {
-            plant.advance(tau, period).map(|_| ()).map_err(Error::from)
-        })
-    }
-
-    /// [`Self::tick`] with the plant advanced by `advance`, which must leave the new
-    /// joint state in `plant.state`: the embedded RK4, or a plant in another process.
-    #[inline]
-    pub fn tick_with(
-        &mut self,
-        advance: impl FnOnce(&mut Plant, &Vec3, f64) -> Result<(), Error>,
-    ) -> Result<Sample, Error> {
+        if !self.observed {
+            self.observe(self.sample.k);
+        }
         let mut done = self.sample;
         let Command { tau, kp, kd } = self.controller.step(done.t, &done.q, &done.qd)?;
         self.metrics.apply(&tau);
-        advance(&mut self.plant, &tau, self.period)?;
+        let advanced = self.port.advance(&tau, self.period)?;
         (done.tau, done.kp, done.kd) = (tau, kp, kd);
-        self.observe(done.k + 1);
+        match advanced {
+            Advanced::Measured => self.observe(done.k + 1),
+            Advanced::Awaiting => {
+                self.sample = Sample {
+                    k: done.k + 1,
+                    t: (done.k + 1) as f64 * self.period,
+                    ..Sample::default()
+                };
+                self.observed = false;
+            }
+        }
         Ok(done)
     }
 

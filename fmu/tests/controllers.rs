@@ -263,7 +263,7 @@ fn smc_keeps_the_nominal_model_under_mass_uncertainty() {
         panic!("an SMC controller")
     };
     assert_eq!(smc.leg, Leg::default());
-    assert!((sim.plant.leg.links[1].mass - 0.3 * 1.25).abs() < 1e-15);
+    assert!((sim.port.leg.links[1].mass - 0.3 * 1.25).abs() < 1e-15);
 }
 
 #[test]

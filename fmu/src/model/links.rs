@@ -6,17 +6,18 @@ use std::fmt;
 use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
 use std::time::Duration;
 
-use quadleg_plant::State;
 use quadleg_plant::ipc::Telemetry;
 use quadleg_plant::ipc::client::{PlantLink, WaitPolicy};
 use quadleg_plant::ipc::names::LegName;
 use quadleg_plant::ipc::server::params_of;
 use quadleg_plant::ipc::telemetry::TelemetryPublisher;
+use quadleg_plant::{State, Vec3};
 use serde::{Deserialize, Serialize};
 
 use super::View;
 use crate::config::Config;
 use crate::control::ControllerKind;
+use crate::port::{Advanced, PlantPort};
 
 /// The shm and telemetry parameters.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -39,6 +40,54 @@ impl Default for ShmSettings {
             timeout: 1.0,
             spin: 200e-6,
         }
+    }
+}
+
+/// plant = shm: the leg's plant in another process, in lock-step over iceoryx2.
+#[derive(Clone, Serialize, Deserialize)]
+pub struct Remote {
+    /// The state the plant answered with last.
+    pub state: State,
+    /// The connection; not part of a saved state, re-attached after a restore.
+    #[serde(skip)]
+    pub link: Option<Arc<Mutex<PlantLink>>>,
+}
+
+impl Remote {
+    pub fn at(state: State) -> Self {
+        Self { state, link: None }
+    }
+}
+
+impl fmt::Debug for Remote {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Remote")
+            .field("state", &self.state)
+            .field("linked", &self.link.is_some())
+            .finish()
+    }
+}
+
+impl PlantPort for Remote {
+    #[inline]
+    fn measure(&self) -> State {
+        self.state
+    }
+
+    #[inline]
+    fn advance(&mut self, tau: &Vec3, period: f64) -> Result<Advanced, crate::Error> {
+        let link = self
+            .link
+            .as_ref()
+            .ok_or_else(|| crate::Error::Plant("not connected to a plant".into()))?;
+        let r = lock(link)
+            .step((*tau).into(), period)
+            .map_err(crate::Error::Plant)?;
+        self.state = State {
+            q: Vec3::from(r.q),
+            qd: Vec3::from(r.qd),
+        };
+        Ok(Advanced::Measured)
     }
 }
 

@@ -10,17 +10,17 @@ pub mod links;
 pub mod variables;
 
 use quadleg_plant::kinematics::fk;
-use quadleg_plant::{Leg, State, Vec3};
+use quadleg_plant::{Plant, State, Vec3};
 use serde::{Deserialize, Serialize};
 
 use quadleg_fmi::{Enumeration, Log, Model, ModelInfo, Number, Result as ModelResult};
 
 use crate::config::Config;
-use crate::control::{AnyController, Command, Controller, ControllerKind};
-use crate::metrics::{Metrics, Summary};
-use crate::path::Path;
-use crate::sim::{ClosedLoop, Sample};
-use links::{Links, ShmSettings};
+use crate::control::ControllerKind;
+use crate::metrics::Summary;
+use crate::port::{Advanced, Measured, PlantPort};
+use crate::sim::{ClosedLoop, Sample, initial_joints};
+use links::{Links, Remote, ShmSettings};
 
 /// Where the leg's plant runs (the `plant` enumeration).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -90,115 +90,80 @@ pub struct View {
     pub summary: Summary,
 }
 
-/// The pure controller of plant = external: inputs in, torque out.
+/// The plant coupling of each plant mode: every mode ticks through the same
+/// [`ClosedLoop`], and only this differs.
 #[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct External {
-    leg: Leg,
-    path: Path,
-    period: f64,
-    controller: AnyController,
-    metrics: Metrics,
-    /// Ticks taken so far.
-    k: u64,
-    /// The last tick: the measurement it used and the torque it produced.
-    sample: Sample,
+pub enum Port {
+    Embedded(Plant),
+    /// plant = external: the inputs `q_meas`, `qd_meas` are the measurement.
+    External(Measured),
+    Shm(Remote),
 }
 
-impl External {
-    fn new(config: &Config, kind: ControllerKind) -> Self {
-        Self {
-            leg: config.leg,
-            path: Path::new(&config.path),
-            period: config.control_period,
-            controller: AnyController::new(kind, config),
-            metrics: Metrics::default(),
-            k: 0,
-            sample: Sample::default(),
+impl PlantPort for Port {
+    #[inline]
+    fn measure(&self) -> State {
+        match self {
+            Port::Embedded(p) => p.measure(),
+            Port::External(p) => p.measure(),
+            Port::Shm(p) => p.measure(),
         }
     }
 
-    /// One control tick on the measurement `m`, taken at t_k = k·T.
-    fn tick(&mut self, m: &State) -> Result<(), String> {
-        let t = self.k as f64 * self.period;
-        for (name, v) in [("q_meas", m.q), ("qd_meas", m.qd)] {
-            if let Some(i) = v.iter().position(|x| !x.is_finite()) {
-                return Err(format!(
-                    "input {name}[{}] = {} is not finite at t = {t} s",
-                    i + 1,
-                    v[i]
-                ));
-            }
+    fn measured_at_start(&self) -> bool {
+        !matches!(self, Port::External(_))
+    }
+
+    #[inline]
+    fn advance(&mut self, tau: &Vec3, period: f64) -> Result<Advanced, crate::Error> {
+        match self {
+            Port::Embedded(p) => PlantPort::advance(p, tau, period),
+            Port::External(p) => p.advance(tau, period),
+            Port::Shm(p) => p.advance(tau, period),
         }
-        let p = fk(&self.leg, &m.q);
-        let p_d = self.path.eval(t).p;
-        let e = p_d - p;
-        self.metrics.observe(t, &e, &m.q);
-        let Command { tau, kp, kd } = self
-            .controller
-            .step(t, &m.q, &m.qd)
-            .map_err(|e| e.to_string())?;
-        self.metrics.apply(&tau);
-        self.sample = Sample {
-            k: self.k,
-            t,
-            q: m.q,
-            qd: m.qd,
-            p,
-            p_d,
-            e,
-            tau,
-            kp,
-            kd,
-        };
-        self.k += 1;
-        Ok(())
     }
 }
 
 /// A run, built when initialization ends.
 #[derive(Clone, Debug, Serialize, Deserialize)]
-pub enum Run {
-    /// Controller and plant in lock-step: the plant embedded, or in another process.
-    Loop {
-        sim: Box<ClosedLoop>,
-        last: Command,
-    },
-    External(Box<External>),
+pub struct Run {
+    pub sim: Box<ClosedLoop<Port>>,
+    /// The sample the last tick completed, with its torque; none before the first.
+    pub last: Option<Sample>,
 }
 
 impl Run {
     /// The outputs' values: see the timing rules in `docs/fmu.md`.
     fn view(&self, inputs: &State) -> View {
-        match self {
-            Run::Loop { sim, last } => View {
-                sample: Sample {
-                    tau: last.tau,
-                    kp: last.kp,
-                    kd: last.kd,
-                    ..sim.sample
-                },
-                summary: sim.metrics.summary(),
-            },
-            Run::External(ext) if ext.k == 0 => {
-                // Nothing computed yet: show the inputs as they are.
-                let p = fk(&ext.leg, &inputs.q);
-                let p_d = ext.path.eval(0.0).p;
-                View {
-                    sample: Sample {
-                        q: inputs.q,
-                        qd: inputs.qd,
-                        p,
-                        p_d,
-                        e: p_d - p,
-                        ..Sample::default()
-                    },
-                    summary: ext.metrics.summary(),
-                }
+        let sim = &self.sim;
+        let sample = if sim.observed {
+            // The state now, with the torque held over the period that led here.
+            let held = self.last.unwrap_or_default();
+            Sample {
+                tau: held.tau,
+                kp: held.kp,
+                kd: held.kd,
+                ..sim.sample
             }
-            Run::External(ext) => View {
-                sample: ext.sample,
-                summary: ext.metrics.summary(),
-            },
+        } else if let Some(last) = self.last {
+            // Measured from outside: the measurement the last tick used, and its torque.
+            last
+        } else {
+            // Nothing measured yet: show the inputs as they are.
+            let p = fk(&sim.leg, &inputs.q);
+            let p_d = sim.path.eval(sim.time()).p;
+            Sample {
+                q: inputs.q,
+                qd: inputs.qd,
+                p,
+                p_d,
+                e: p_d - p,
+                ..Sample::default()
+            }
+        };
+        View {
+            sample,
+            summary: sim.metrics.summary(),
         }
     }
 }
@@ -234,24 +199,22 @@ pub struct LegController {
 
 impl LegController {
     fn build(&self) -> ModelResult<Run> {
-        let config = &self.config;
-        config.validate().map_err(|e| e.to_string())?;
-        match self.plant {
-            PlantMode::Embedded | PlantMode::Shm => {
-                let sim = ClosedLoop::new(config, self.controller).map_err(|e| e.to_string())?;
-                Ok(Run::Loop {
-                    sim: Box::new(sim),
-                    last: Command::default(),
-                })
-            }
-            PlantMode::External => {
-                crate::sim::check_path_reachable(config).map_err(|e| e.to_string())?;
-                Ok(Run::External(Box::new(External::new(
-                    config,
-                    self.controller,
-                ))))
-            }
-        }
+        let mode = self.plant;
+        let sim = ClosedLoop::with_port(&self.config, self.controller, |config| {
+            Ok(match mode {
+                PlantMode::Embedded => {
+                    let q0 = initial_joints(config)?;
+                    Port::Embedded(Plant::new(&config.leg, &config.plant, q0)?)
+                }
+                PlantMode::External => Port::External(Measured::default()),
+                PlantMode::Shm => Port::Shm(Remote::at(State::at_rest(initial_joints(config)?))),
+            })
+        })
+        .map_err(|e| e.to_string())?;
+        Ok(Run {
+            sim: Box::new(sim),
+            last: None,
+        })
     }
 
     /// The outputs' values now; during initialization, of a provisional run.
@@ -288,11 +251,16 @@ impl LegController {
             self.resync = true;
         }
         if self.resync {
-            let Some(Run::Loop { sim, .. }) = &self.run else {
+            let Some(run) = &self.run else {
                 return Err("the FMU is not initialized".into());
             };
-            let (state, t) = (sim.plant.state, sim.time());
-            self.links.configure_and_reset(&self.config, state, t)?;
+            let sim = &run.sim;
+            let state = State {
+                q: sim.sample.q,
+                qd: sim.sample.qd,
+            };
+            self.links
+                .configure_and_reset(&self.config, state, sim.time())?;
             self.resync = false;
         }
         Ok(())
@@ -381,31 +349,17 @@ impl Model for LegController {
         let inputs = self.inputs;
         let controller = self.controller;
         let run = self.run.as_mut().ok_or("the FMU is not initialized")?;
-        for _ in 0..ticks as u64 {
-            match run {
-                Run::Loop { sim, last } => {
-                    let done = match &self.links.plant {
-                        None => sim.tick(),
-                        Some(link) => sim.tick_with(|plant, tau, period| {
-                            let r = links::lock(link)
-                                .step((*tau).into(), period)
-                                .map_err(crate::Error::Plant)?;
-                            plant.state = State {
-                                q: Vec3::from(r.q),
-                                qd: Vec3::from(r.qd),
-                            };
-                            Ok(())
-                        }),
-                    };
-                    let done = done.map_err(|e| e.to_string())?;
-                    *last = Command {
-                        tau: done.tau,
-                        kp: done.kp,
-                        kd: done.kd,
-                    };
-                }
-                Run::External(ext) => ext.tick(&inputs)?,
+        if let Port::Shm(remote) = &mut run.sim.port {
+            // A deserialized state has no link yet.
+            if remote.link.is_none() {
+                remote.link = self.links.plant.clone();
             }
+        }
+        for _ in 0..ticks as u64 {
+            if let Port::External(measured) = &mut run.sim.port {
+                measured.state = inputs;
+            }
+            run.last = Some(run.sim.tick().map_err(|e| e.to_string())?);
             if let Err(e) = self.links.publish(&run.view(&inputs), controller) {
                 if self.telemetry_failures == 0 {
                     log.warn(format!(
