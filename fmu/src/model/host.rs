@@ -182,6 +182,17 @@ impl Instance {
         ok(unsafe { fmi2DoStep(self.c, t, h, 1) }, "fmi2DoStep")
     }
 
+    /// Sets Reals by value reference.
+    #[inline]
+    pub fn set_reals(&self, vrs: &[ValueReference], values: &[f64]) -> Result<(), String> {
+        assert_eq!(vrs.len(), values.len());
+        ok(
+            // SAFETY: a live instance and arrays of the stated length.
+            unsafe { fmi2SetReal(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) },
+            "fmi2SetReal",
+        )
+    }
+
     /// Reads Reals by value reference into `out`.
     #[inline]
     pub fn get_reals(&self, vrs: &[ValueReference], out: &mut [f64]) -> Result<(), String> {

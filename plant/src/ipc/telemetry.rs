@@ -68,8 +68,12 @@ impl TelemetryPublisher {
         sample.version = PROTOCOL_VERSION;
         sample.seq = self.seq;
         self.seq += 1;
-        self.publisher
-            .send_copy(sample)
+        let slot = self
+            .publisher
+            .loan_uninit()
+            .map_err(|e| format!("telemetry loan failed: {e:?}"))?;
+        slot.write_payload(sample)
+            .send()
             .map(|_| ())
             .map_err(|e| format!("telemetry send failed: {e:?}"))
     }
