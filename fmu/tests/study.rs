@@ -292,3 +292,36 @@ fn defaults_prints_a_scenario_that_parses_back() {
     assert_eq!(back, Scenario::paper());
     assert!(text.contains("omega_n = 100.0") && text.contains("boundary_layer = 0.05"));
 }
+
+/// Every omitted key keeps its default, at every level; unknown keys stay errors.
+#[test]
+fn partial_scenarios_keep_every_default() {
+    use quadleg::study::scenario::Scenario;
+    assert_eq!(
+        Scenario::paper(),
+        Scenario::default(),
+        "scenarios/paper.toml is the default"
+    );
+    let only_model = Scenario::from_toml("[model]\ncontrol_period = 0.001\n", "t").unwrap();
+    assert_eq!(only_model, Scenario::default());
+    let s = Scenario::from_toml("[model.smc]\nboundary_layer = 0.1\n", "t").unwrap();
+    assert_eq!(s.model.smc.boundary_layer, 0.1);
+    assert_eq!(s.model.smc.lambda, Scenario::default().model.smc.lambda);
+    assert_eq!(s.controllers.len(), 3);
+    let s = Scenario::from_toml("[[model.leg.links]]\nmass = 0.2\n", "t").unwrap();
+    let table_i = quadleg_plant::Leg::default().links;
+    assert_eq!(s.model.leg.links[0].mass, 0.2);
+    assert_eq!(s.model.leg.links[0].length, table_i[0].length);
+    assert_eq!(s.model.leg.links[1..], table_i[1..]);
+    let s = Scenario::from_toml("mass_sweep = [0.0]\n", "t").unwrap();
+    assert_eq!(s.mass_sweep, vec![0.0]);
+    assert_eq!(s.deviation_sweep_mm, Scenario::default().deviation_sweep_mm);
+    for bad in [
+        "[[model.leg.links]]\nmas = 0.2\n",
+        "[model.smc]\nphi = 1.0\n",
+        "speed = 1\n",
+    ] {
+        let e = Scenario::from_toml(bad, "t").unwrap_err().to_string();
+        assert!(e.contains("unknown field"), "{bad}: {e}");
+    }
+}

@@ -23,10 +23,41 @@ pub struct Link {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Leg {
-    /// Hip (1), thigh (2) and shank (3).
+    /// Hip (1), thigh (2) and shank (3). A scenario may give fewer entries, and
+    /// fewer fields in each: what it omits keeps Table I's value, position by position.
+    #[serde(deserialize_with = "links_over_defaults")]
     pub links: [Link; 3],
     /// Gravitational acceleration in {0}, m/s².
     pub gravity: Vec3,
+}
+
+/// A link as a scenario may write it: any field may be left out.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PartialLink {
+    mass: Option<f64>,
+    length: Option<f64>,
+    com: Option<f64>,
+    inertia: Option<f64>,
+}
+
+/// Up to three partial links, laid over Table I's.
+fn links_over_defaults<'de, D: serde::Deserializer<'de>>(d: D) -> Result<[Link; 3], D::Error> {
+    let given: Vec<PartialLink> = Deserialize::deserialize(d)?;
+    if given.len() > 3 {
+        return Err(serde::de::Error::invalid_length(
+            given.len(),
+            &"at most 3 links",
+        ));
+    }
+    let mut links = Leg::default().links;
+    for (link, p) in links.iter_mut().zip(given) {
+        link.mass = p.mass.unwrap_or(link.mass);
+        link.length = p.length.unwrap_or(link.length);
+        link.com = p.com.unwrap_or(link.com);
+        link.inertia = p.inertia.unwrap_or(link.inertia);
+    }
+    Ok(links)
 }
 
 impl Default for Leg {

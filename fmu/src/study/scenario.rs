@@ -12,9 +12,11 @@ use crate::control::ControllerKind;
 /// The default scenario file, shipped in the repository and compiled in.
 pub const PAPER_SCENARIO: &str = include_str!("../../../scenarios/paper.toml");
 
-/// Which runs make up a study (MODEL.md §7), and the model they share.
+/// Which runs make up a study (MODEL.md §7), and the model they share. Every
+/// omitted key keeps the paper's value ([`Scenario::default`]); unknown keys are
+/// errors.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct Scenario {
     /// Controllers to compare, by name.
     pub controllers: Vec<String>,
@@ -26,8 +28,22 @@ pub struct Scenario {
     pub mass_sweep: Vec<f64>,
     /// Overrides of any model parameter; omitted fields keep MODEL.md's defaults.
     /// `initial_deviation` and `plant.mass_uncertainty` are set by the sweeps.
-    #[serde(default)]
     pub model: Config,
+}
+
+impl Default for Scenario {
+    /// The paper's study, MODEL.md §7; `scenarios/paper.toml` says the same, and a
+    /// test keeps the two equal.
+    fn default() -> Self {
+        let step = [5.0, 1.0, -3.0];
+        Self {
+            controllers: ["SMC", "TJ", "ATJ"].map(String::from).to_vec(),
+            nominal_deviation_mm: [20.0, 4.0, -12.0],
+            deviation_sweep_mm: (0..6).map(|k| step.map(|x| x * f64::from(k))).collect(),
+            mass_sweep: vec![0.0, 0.05, 0.10, 0.15, 0.20, 0.25, 0.50, 1.00],
+            model: Config::default(),
+        }
+    }
 }
 
 impl Scenario {
