@@ -26,7 +26,16 @@ FMU = Path(os.environ.get("QUADLEG_FMU", ROOT / "target/fmu/QuadLegController.fm
 QUADLEG = Path(os.environ.get("QUADLEG_BIN", ROOT / "target/release/quadleg"))
 PLANT = Path(os.environ.get("QUADLEG_PLANT", ROOT / "target/release/quadleg-plant"))
 BRIDGE = Path(os.environ.get("QUADLEG_BRIDGE", ROOT / "target/release/quadleg-bridge"))
-CODES = {"SMC": 1, "TJ": 2, "ATJ": 3}
+def _items(type_name):
+    """An enumeration's items from the tracked model description: the codes are
+    defined once, on the Rust enums, and reach Python only through the XML."""
+    md = read_model_description(str(ROOT / "modelDescription/modelDescription.xml"))
+    (t,) = [t for t in md.typeDefinitions if t.name == type_name]
+    return {i.name: int(i.value) for i in t.items}
+
+
+CODES = _items("Controller")
+PLANT_MODES = _items("PlantMode")
 NOMINAL_MM = [20.0, 4.0, -12.0]
 
 

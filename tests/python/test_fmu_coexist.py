@@ -8,7 +8,7 @@ import ctypes
 import iceoryx2 as iox2
 import pytest
 
-from conftest import CODES, unique_leg
+from conftest import CODES, PLANT_MODES, unique_leg
 
 T = 1e-3
 TICKS = 3000
@@ -94,7 +94,7 @@ def check_coexistence(slave, plant, mode):
     s = slave(f"coexist-{mode}").instantiate()
     s.fmu.setupExperiment(startTime=0.0, stopTime=3.0)
     s.fmu.enterInitializationMode()
-    s.fmu.setInteger([s.vr["controller"], s.vr["plant"]], [CODES["TJ"], {"embedded": 1, "external": 2, "shm": 3}[mode]])
+    s.fmu.setInteger([s.vr["controller"], s.vr["plant"]], [CODES["TJ"], PLANT_MODES[mode]])
     s.fmu.setString([s.vr["leg"]], [leg])
     s.fmu.setBoolean([s.vr["telemetry"]], [True])
     s.fmu.exitInitializationMode()

@@ -40,10 +40,13 @@ pub trait Controller {
 
 /// Which controller to run; the names are the paper's.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[repr(i32)]
 pub enum ControllerKind {
-    SMC,
-    TJ,
-    ATJ,
+    // The codes are the one definition of the FMU's `controller` enumeration and of
+    // telemetry's `controller` field; everything else is generated from them.
+    SMC = 1,
+    TJ = 2,
+    ATJ = 3,
 }
 
 impl ControllerKind {
@@ -52,11 +55,7 @@ impl ControllerKind {
     /// The number that stands for the controller in the FMU's `controller`
     /// enumeration and in telemetry: SMC = 1, TJ = 2, ATJ = 3.
     pub fn code(self) -> i32 {
-        match self {
-            Self::SMC => 1,
-            Self::TJ => 2,
-            Self::ATJ => 3,
-        }
+        self as i32
     }
 
     /// The controller with [`Self::code`] `code`.

@@ -68,11 +68,7 @@ impl Enumeration for ControllerKind {
         ControllerKind::code(self)
     }
     fn item_name(self) -> &'static str {
-        match self {
-            Self::SMC => "SMC",
-            Self::TJ => "TJ",
-            Self::ATJ => "ATJ",
-        }
+        self.name()
     }
     fn item_description(self) -> &'static str {
         match self {
