@@ -12,6 +12,30 @@ def test_fmpy_validate_reports_no_problem(fmu_path):
     assert validate_fmu(fmu_path) == []
 
 
+def test_the_shipped_library_is_stripped_and_small(fmu_path):
+    info = zipfile.ZipFile(fmu_path).getinfo("binaries/linux64/QuadLegController.so")
+    assert info.file_size <= 4 * 1024 * 1024, info.file_size
+    sections = elf_sections(zipfile.ZipFile(fmu_path).read("binaries/linux64/QuadLegController.so"))
+    assert ".dynsym" in sections and ".text" in sections, sections
+    assert not [n for n in sections if n.startswith(".debug") or n == ".symtab"], sections
+
+
+def elf_sections(so):
+    """The section names of a 64-bit little-endian ELF file."""
+    import struct
+
+    assert so[:4] == b"\x7fELF" and so[4] == 2 and so[5] == 1
+    shoff, = struct.unpack_from("<Q", so, 0x28)
+    shentsize, shnum, shstrndx = struct.unpack_from("<HHH", so, 0x3A)
+    def header(i):
+        return struct.unpack_from("<IIQQQQ", so, shoff + i * shentsize)
+    names_at = header(shstrndx)[4]
+    def name(offset):
+        end = so.index(b"\0", names_at + offset)
+        return so[names_at + offset:end].decode()
+    return [name(header(i)[0]) for i in range(shnum)]
+
+
 def test_archive_layout(fmu_path):
     names = set(zipfile.ZipFile(fmu_path).namelist())
     assert {"modelDescription.xml", "binaries/linux64/QuadLegController.so", "documentation/index.html"} <= names

@@ -226,6 +226,9 @@ fn refresh(path: &Path, text: &str) -> Result {
     Ok(())
 }
 
+/// The most the shipped FMU library may weigh.
+const MAX_SO_BYTES: usize = 4 * 1024 * 1024;
+
 /// The FMU's name: modelIdentifier, binary name and archive name.
 const MODEL_IDENTIFIER: &str = "QuadLegController";
 
@@ -262,8 +265,26 @@ fn fmu() -> Result<PathBuf> {
         fs::read_to_string(staging.join("parameters.md")).map_err(|e| e.to_string())?;
     refresh(&root.join("docs/parameters.md"), &parameters)?;
 
-    let so = fs::read(release.join("libquadleg.so"))
-        .map_err(|e| format!("the FMU library was not built: {e}"))?;
+    // Ship the library stripped: the debug sections are most of its size, and a
+    // host needs only the dynamic symbol table.
+    let built = release.join("libquadleg.so");
+    if !built.is_file() {
+        return Err(format!("the FMU library was not built: {}", built.display()));
+    }
+    debian(&[("strip", "binutils")])?;
+    let stripped = staging.join("QuadLegController.so");
+    run(Command::new("strip")
+        .arg("--strip-all")
+        .arg("-o")
+        .arg(&stripped)
+        .arg(&built))?;
+    let so = fs::read(&stripped).map_err(|e| e.to_string())?;
+    if so.len() > MAX_SO_BYTES {
+        return Err(format!(
+            "the stripped FMU library has {} bytes, more than the {MAX_SO_BYTES} it may ship with",
+            so.len()
+        ));
+    }
     let out = target.join("fmu").join(format!("{MODEL_IDENTIFIER}.fmu"));
     let partial = out.with_extension("fmu.partial");
     let file = fs::File::create(&partial).map_err(|e| format!("{}: {e}", partial.display()))?;
