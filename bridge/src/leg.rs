@@ -8,7 +8,7 @@ use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
 use iceoryx2::service::port_factory::publish_subscribe::PortFactory as PubSubFactory;
 use quadleg_plant::ipc::Telemetry;
-use quadleg_plant::ipc::names::{LegName, ROOT};
+use quadleg_plant::ipc::names::{LegName, Services};
 use quadleg_plant::ipc::telemetry::{SUBSCRIBER_BUFFER, open_service};
 use zenoh::bytes::Encoding;
 use zenoh::liveliness::LivelinessToken;
@@ -65,7 +65,8 @@ impl BridgedLeg {
             .buffer_size(SUBSCRIBER_BUFFER)
             .create()
             .map_err(|e| format!("cannot subscribe to the telemetry of leg `{leg}`: {e:?}"))?;
-        let key = format!("{ROOT}/{leg}/telemetry");
+        let keys = Services::of(&leg).zenoh_keys(&leg);
+        let key = keys.telemetry.clone();
         let publisher = session
             .declare_publisher(key.clone())
             .congestion_control(CongestionControl::Drop)
@@ -74,7 +75,7 @@ impl BridgedLeg {
             .map_err(|e| format!("cannot declare zenoh publisher {key}: {e}"))?;
         let token = session
             .liveliness()
-            .declare_token(format!("{ROOT}/{leg}/alive"))
+            .declare_token(keys.alive)
             .wait()
             .map_err(|e| format!("cannot declare liveliness of leg `{leg}`: {e}"))?;
         let counters = Arc::new(Mutex::new(Counters::default()));
@@ -82,7 +83,7 @@ impl BridgedLeg {
             let counters = Arc::clone(&counters);
             let name = leg.to_string();
             session
-                .declare_queryable(format!("{ROOT}/{leg}/status"))
+                .declare_queryable(keys.status)
                 .callback(move |query| {
                     let c = lock(&counters);
                     let json = wire::status_json(

@@ -1,6 +1,6 @@
-import struct, sys, zenoh
-
-RECORD = struct.Struct("<IIQQd27ddd")  # version, controller, seq, tick, t, 9×3 vectors, rmse_norm, energy
+import sys, zenoh
+sys.path.insert(0, "python")  # run from the repository root: python/quadleg_ipc.py is generated from the Rust messages
+from quadleg_ipc import decode_telemetry
 limit = int(sys.argv[1]) if len(sys.argv) > 1 else None
 conf = zenoh.Config()
 conf.insert_json5("mode", '"client"')
@@ -8,7 +8,7 @@ conf.insert_json5("connect/endpoints", '["tcp/127.0.0.1:7447"]')
 with zenoh.open(conf) as session:
     subscriber = session.declare_subscriber("quadleg/*/telemetry")  # keep it referenced
     for n, sample in enumerate(subscriber):
-        for r in RECORD.iter_unpack(sample.payload.to_bytes()):
-            print(f"{sample.key_expr} seq={r[2]} t={r[4]:.3f} q={r[5:8]} rmse_norm={r[32]:.6f}", flush=True)
+        for r in decode_telemetry(sample.payload.to_bytes()):
+            print(f"{sample.key_expr} seq={r.seq} t={r.t:.3f} q={r.q} rmse_norm={r.rmse_norm:.6f}", flush=True)
         if limit and n + 1 >= limit:
             break

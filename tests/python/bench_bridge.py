@@ -19,7 +19,7 @@ sys.path.insert(0, str(Path(__file__).parent))
 from conftest import BridgeProcess, PlantProcess, ROOT, unique_leg, zenoh_client  # noqa: E402
 
 SOURCE = Path(os.environ.get("QUADLEG_SOURCE", ROOT / "target/release/examples/telemetry_source"))
-RECORD = struct.Struct("<IIQQd27ddd")
+from quadleg_ipc import TELEMETRY_FORMAT as RECORD  # generated from the Rust struct
 
 
 def pct(xs, p):

@@ -22,6 +22,10 @@ from fmpy import calloc, free
 from fmpy.logging import addLoggerProxy
 
 ROOT = Path(__file__).resolve().parents[2]
+# The generated contract module (python/quadleg_ipc.py), importable without a build.
+import sys
+
+sys.path.insert(0, str(ROOT / "python"))
 FMU = Path(os.environ.get("QUADLEG_FMU", ROOT / "target/fmu/QuadLegController.fmu"))
 QUADLEG = Path(os.environ.get("QUADLEG_BIN", ROOT / "target/release/quadleg"))
 PLANT = Path(os.environ.get("QUADLEG_PLANT", ROOT / "target/release/quadleg-plant"))

@@ -16,7 +16,7 @@ import zenoh
 from conftest import BRIDGE, CODES, ROOT, unique_leg, zenoh_client
 
 T = 1e-3
-RECORD = struct.Struct("<IIQQd27ddd")
+from quadleg_ipc import TELEMETRY_FORMAT as RECORD  # generated from the Rust struct
 WATCH = ["q[1]", "q[2]", "q[3]", "tau[1]", "tau[2]", "tau[3]", "rmse_norm", "energy"]
 
 

@@ -9,28 +9,10 @@ import iceoryx2 as iox2
 import pytest
 
 from conftest import CODES, PLANT_MODES, unique_leg
+from quadleg_ipc import Telemetry, services
 
 T = 1e-3
 TICKS = 3000
-
-
-class Telemetry(ctypes.Structure):
-    """quadleg::Telemetry.v1, as docs/ipc.md lays it out."""
-
-    _fields_ = [
-        ("version", ctypes.c_uint32),
-        ("controller", ctypes.c_uint32),
-        ("seq", ctypes.c_uint64),
-        ("tick", ctypes.c_uint64),
-        ("t", ctypes.c_double),
-        *[(n, ctypes.c_double * 3) for n in ["q", "qd", "p", "p_d", "e", "tau", "kp", "kd", "rmse"]],
-        ("rmse_norm", ctypes.c_double),
-        ("energy", ctypes.c_double),
-    ]
-
-    @staticmethod
-    def type_name():
-        return "quadleg::Telemetry.v1"
 
 
 class Ping(ctypes.Structure):
@@ -46,7 +28,7 @@ class Ping(ctypes.Structure):
 def telemetry_service(node, leg):
     """The telemetry service with the settings the FMU opens it with (docs/ipc.md)."""
     return (
-        node.service_builder(iox2.ServiceName.new(f"quadleg/{leg}/telemetry"))
+        node.service_builder(iox2.ServiceName.new(services(leg)["telemetry"]))
         .publish_subscribe(Telemetry)
         .enable_safe_overflow(True)
         .subscriber_max_buffer_size(256)

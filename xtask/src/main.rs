@@ -15,6 +15,8 @@ commands:
   test    format check, clippy, every Rust test, then the Python tests
   fmu     build and package target/fmu/QuadLegController.fmu
   bench   every criterion benchmark, then fmpy's full-run benchmark
+  generate  rewrite the generated contracts: docs/ipc.md's tables, python/quadleg_ipc.py,
+          modelDescription/ and docs/parameters.md
   fuzz N  N seeded random FMI call sequences against the FMU, each in its own
           process (`cargo xtask test` runs 300)";
 
@@ -25,6 +27,7 @@ fn main() -> ExitCode {
         Some("bench") => bench(),
         Some("fmu") => fmu().map(|path| println!("xtask: wrote {}", path.display())),
         Some("fuzz") => fuzz(args.get(1).map_or("5000", String::as_str)),
+        Some("generate") => generate(),
         Some("-h" | "--help") => {
             println!("{USAGE}");
             Ok(())
@@ -129,6 +132,21 @@ fn processes(examples: bool) -> Result {
         cmd.arg("--examples");
     }
     run(&mut cmd)
+}
+
+/// Rewrites every generated copy that is tracked in git.
+fn generate() -> Result {
+    run(cargo()
+        .args([
+            "test",
+            "--release",
+            "--package",
+            "quadleg-plant",
+            "--test",
+            "contracts",
+        ])
+        .env("QUADLEG_REGENERATE", "1"))?;
+    fmu().map(|_| ())
 }
 
 /// The hostile-host test's random sequences, `n` of them.
@@ -269,7 +287,10 @@ fn fmu() -> Result<PathBuf> {
     // host needs only the dynamic symbol table.
     let built = release.join("libquadleg.so");
     if !built.is_file() {
-        return Err(format!("the FMU library was not built: {}", built.display()));
+        return Err(format!(
+            "the FMU library was not built: {}",
+            built.display()
+        ));
     }
     debian(&[("strip", "binutils")])?;
     let stripped = staging.join("QuadLegController.so");

@@ -8,6 +8,7 @@
 //! whenever a layout changes.
 
 pub mod client;
+pub mod layout;
 pub mod names;
 pub mod node;
 pub mod process;
@@ -156,3 +157,10 @@ pub struct Telemetry {
     pub rmse_norm: f64,
     pub energy: f64,
 }
+
+// The layouts peers in other languages rely on (docs/ipc.md), checked at compile time.
+const _: () = assert!(size_of::<PlantParams>() == 136);
+const _: () = assert!(size_of::<PlantRequest>() == 248);
+const _: () = assert!(size_of::<PlantResponse>() == 72);
+const _: () = assert!(size_of::<Telemetry>() == 264);
+const _: () = assert!(align_of::<Telemetry>() == 8);

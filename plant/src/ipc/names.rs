@@ -37,6 +37,17 @@ impl fmt::Display for LegName {
 /// The root of every quadleg service name.
 pub const ROOT: &str = "quadleg";
 
+/// The zenoh key expressions of one leg (see `docs/telemetry.md`).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ZenohKeys {
+    /// Every telemetry sample, republished.
+    pub telemetry: String,
+    /// A queryable: the latest sample and the bridge's counters, as JSON.
+    pub status: String,
+    /// A liveliness token while the leg is bridged.
+    pub alive: String,
+}
+
 /// The services of one leg.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Services {
@@ -61,6 +72,17 @@ impl Services {
             plant_wake: format!("{base}/plant/wake"),
             controller_wake: format!("{base}/controller/wake"),
             telemetry: format!("{base}/telemetry"),
+        }
+    }
+
+    /// The zenoh key expressions the bridge declares for this leg. The telemetry
+    /// key is the iceoryx2 service name itself, so one name serves both transports.
+    pub fn zenoh_keys(&self, leg: &LegName) -> ZenohKeys {
+        let base = format!("{ROOT}/{leg}");
+        ZenohKeys {
+            telemetry: self.telemetry.clone(),
+            status: format!("{base}/status"),
+            alive: format!("{base}/alive"),
         }
     }
 

@@ -1,0 +1,143 @@
+"""quadleg's shared-memory contract for Python peers: message layouts, codes and
+names. Generated from plant/src/ipc/ by `cargo xtask generate`; do not edit.
+Needs nothing but the standard library."""
+
+import ctypes
+import struct
+from collections import namedtuple
+
+PROTOCOL_VERSION = 1
+ROOT = "quadleg"
+
+KIND_STEP, KIND_RESET, KIND_CONFIGURE = 1, 2, 3
+FLAG_NOTIFY = 1
+STATUS = {0: "ok", 1: "bad version", 2: "bad request", 3: "not ready", 4: "diverged"}
+
+
+def services(leg):
+    """The iceoryx2 service names of one leg."""
+    return {
+        "request": f"quadleg/{leg}/plant/request",
+        "response": f"quadleg/{leg}/plant/response",
+        "plant_wake": f"quadleg/{leg}/plant/wake",
+        "controller_wake": f"quadleg/{leg}/controller/wake",
+        "telemetry": f"quadleg/{leg}/telemetry",
+    }
+
+
+def zenoh_keys(leg):
+    """The zenoh key expressions the bridge declares for one leg."""
+    return {"telemetry": f"quadleg/{leg}/telemetry", "status": f"quadleg/{leg}/status", "alive": f"quadleg/{leg}/alive"}
+
+
+class PlantParams(ctypes.Structure):
+    """136 bytes."""
+
+    _fields_ = [
+        ("mass", ctypes.c_double * 3),  # link masses, kg (nominal)
+        ("length", ctypes.c_double * 3),  # link lengths, m
+        ("com", ctypes.c_double * 3),  # joint-to-COM distances, m
+        ("inertia", ctypes.c_double * 3),  # transverse inertias, kg·m²
+        ("gravity", ctypes.c_double * 3),  # gravity in the base frame (x up), m/s²
+        ("mass_uncertainty", ctypes.c_double),  # u: the plant uses masses and inertias × (1 + u); > −1
+        ("substeps", ctypes.c_uint32),  # RK4 substeps per step, 1 to 100
+        ("reserved", ctypes.c_uint32),  # 0 (not checked)
+    ]
+
+PLANT_PARAMS_FORMAT = struct.Struct("<3d3d3d3d3ddII")
+assert ctypes.sizeof(PlantParams) == PLANT_PARAMS_FORMAT.size == 136
+
+
+class PlantRequest(ctypes.Structure):
+    """248 bytes, controller → plant."""
+
+    _fields_ = [
+        ("version", ctypes.c_uint32),  # 1
+        ("kind", ctypes.c_uint32),  # 1 = STEP, 2 = RESET, 3 = CONFIGURE
+        ("seq", ctypes.c_uint64),  # increases by one per request; echoed in the response
+        ("flags", ctypes.c_uint32),  # bit 0 NOTIFY: after responding, notify `…/controller/wake`
+        ("reserved", ctypes.c_uint32),  # 0 (not checked)
+        ("tau", ctypes.c_double * 3),  # STEP: joint torques to hold, N·m
+        ("dt", ctypes.c_double),  # STEP: how long to hold them, s (> 0)
+        ("q", ctypes.c_double * 3),  # RESET: joint angles, rad
+        ("qd", ctypes.c_double * 3),  # RESET: joint rates, rad/s
+        ("t", ctypes.c_double),  # RESET: the plant's clock, s
+        ("params", PlantParams),  # CONFIGURE: the leg
+    ]
+
+    @staticmethod
+    def type_name():
+        """The iceoryx2 type name a peer must declare."""
+        return "quadleg::PlantRequest.v1"
+
+
+PLANT_REQUEST_FORMAT = struct.Struct("<IIQII3dd3d3dd3d3d3d3d3ddII")
+assert ctypes.sizeof(PlantRequest) == PLANT_REQUEST_FORMAT.size == 248
+
+
+class PlantResponse(ctypes.Structure):
+    """72 bytes, plant → controller."""
+
+    _fields_ = [
+        ("version", ctypes.c_uint32),  # 1
+        ("status", ctypes.c_uint32),  # 0 OK, 1 bad version, 2 bad request, 3 not ready, 4 diverged (see below)
+        ("seq", ctypes.c_uint64),  # the request's `seq`
+        ("t", ctypes.c_double),  # the plant's clock after the request, s
+        ("q", ctypes.c_double * 3),  # joint angles after the request, rad
+        ("qd", ctypes.c_double * 3),  # joint rates after the request, rad/s
+    ]
+
+    @staticmethod
+    def type_name():
+        """The iceoryx2 type name a peer must declare."""
+        return "quadleg::PlantResponse.v1"
+
+
+PLANT_RESPONSE_FORMAT = struct.Struct("<IIQd3d3d")
+assert ctypes.sizeof(PlantResponse) == PLANT_RESPONSE_FORMAT.size == 72
+
+
+class Telemetry(ctypes.Structure):
+    """264 bytes, controller → readers, one per control tick."""
+
+    _fields_ = [
+        ("version", ctypes.c_uint32),  # 1
+        ("controller", ctypes.c_uint32),  # 1 SMC, 2 TJ, 3 ATJ
+        ("seq", ctypes.c_uint64),  # 0, 1, 2, … per publisher: a gap is a lost sample
+        ("tick", ctypes.c_uint64),  # k: the sample describes t_k
+        ("t", ctypes.c_double),  # t_k, s
+        ("q", ctypes.c_double * 3),  # joint angles at t_k, rad
+        ("qd", ctypes.c_double * 3),  # joint rates, rad/s
+        ("p", ctypes.c_double * 3),  # foot position FK(q), m
+        ("p_d", ctypes.c_double * 3),  # desired foot position, m
+        ("e", ctypes.c_double * 3),  # p_d − p, m
+        ("tau", ctypes.c_double * 3),  # the torque held over [t_{k−1}, t_k], N·m
+        ("kp", ctypes.c_double * 3),  # the proportional gains it used, N/m
+        ("kd", ctypes.c_double * 3),  # the derivative gains, N·s/m
+        ("rmse", ctypes.c_double * 3),  # RMSE per axis over [0, t_k], m
+        ("rmse_norm", ctypes.c_double),  # its norm, m
+        ("energy", ctypes.c_double),  # control energy over [0, t_k], J
+    ]
+
+    @staticmethod
+    def type_name():
+        """The iceoryx2 type name a peer must declare."""
+        return "quadleg::Telemetry.v1"
+
+
+TELEMETRY_FORMAT = struct.Struct("<IIQQd3d3d3d3d3d3d3d3d3ddd")
+assert ctypes.sizeof(Telemetry) == TELEMETRY_FORMAT.size == 264
+
+
+TelemetryRecord = namedtuple("TelemetryRecord", [f[0] for f in Telemetry._fields_])
+
+
+def decode_telemetry(payload):
+    """The telemetry records in `payload` (one or more 264-byte records, as the
+    bridge sends them), each a TelemetryRecord with 3-vectors as tuples."""
+    out = []
+    for r in TELEMETRY_FORMAT.iter_unpack(bytes(payload)):
+        head, rest = list(r[:5]), r[5:]
+        vectors = [tuple(rest[i:i + 3]) for i in range(0, 27, 3)]
+        out.append(TelemetryRecord(*head, *vectors, rest[27], rest[28]))
+    return out
