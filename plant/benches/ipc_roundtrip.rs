@@ -279,6 +279,40 @@ fn bench_link(tag: &str) -> (Vec<Duration>, Vec<Duration>) {
     (resets, steps)
 }
 
+/// One telemetry sample published, with iceoryx2's loan API (what
+/// `TelemetryPublisher` does) and with `send_copy`, in the same run and service.
+fn bench_telemetry_sends(tag: &str) -> (Vec<Duration>, Vec<Duration>) {
+    use quadleg_plant::ipc::Telemetry;
+    use quadleg_plant::ipc::telemetry::open_service;
+    let leg = LegName::new(&format!("sends{tag}")).unwrap();
+    let node = node::<ipc_threadsafe::Service>("quadleg-bench-sends", Role::Guest).unwrap();
+    let service = open_service(&node, &leg).unwrap();
+    let publisher = service
+        .publisher_builder()
+        .backpressure_strategy(BackpressureStrategy::DiscardData)
+        .create()
+        .unwrap();
+    let _reader = service.subscriber_builder().create().unwrap();
+    let sample = Telemetry::default();
+    let (mut loaned, mut copied) = (Vec::new(), Vec::new());
+    for round in 0..20 {
+        for _ in 0..5_000 {
+            let start = Instant::now();
+            let slot = publisher.loan_uninit().unwrap();
+            slot.write_payload(sample).send().unwrap();
+            let loan = start.elapsed();
+            let start = Instant::now();
+            publisher.send_copy(sample).unwrap();
+            let copy = start.elapsed();
+            if round > 0 {
+                loaned.push(loan);
+                copied.push(copy);
+            }
+        }
+    }
+    (loaned, copied)
+}
+
 fn main() {
     quiet_logs();
     if let Ok(role) = std::env::var(ROLE) {
@@ -305,6 +339,13 @@ fn main() {
     let (resets, steps) = bench_link(&tag);
     let link = report("PlantLink → quadleg-plant, RESET (transport)", resets);
     report("PlantLink → quadleg-plant, STEP (1 ms, 10 RK4)", steps);
+    let (loaned, copied) = bench_telemetry_sends(&tag);
+    println!(
+        "one Telemetry sample ({} B) published, alternating in one run:",
+        size_of::<quadleg_plant::ipc::Telemetry>()
+    );
+    report("  loan_uninit + write_payload + send (zero-copy)", loaned);
+    report("  send_copy", copied);
     let best = pubsub.min(reqresp);
     println!(
         "client p50 / faster bare pattern p50 = {:.2} (target ≤ 1.3)",
