@@ -60,3 +60,22 @@ pub struct CallbackFunctions {
     pub step_finished: Option<StepFinished>,
     pub component_environment: ComponentEnvironment,
 }
+
+/// A logger written in Rust, which cannot define a variadic function.
+pub type FixedLogger =
+    unsafe extern "C" fn(ComponentEnvironment, FmiString, Status, FmiString, FmiString);
+
+/// Callbacks for a Rust host (tests, tools): `logger` as the FMU's logger, no
+/// memory functions.
+pub fn callbacks_with(logger: FixedLogger, environment: ComponentEnvironment) -> CallbackFunctions {
+    CallbackFunctions {
+        // SAFETY: the same leading arguments; this layer never passes variadic ones,
+        // and on x86-64 and aarch64 fixed arguments are passed alike to variadic and
+        // non-variadic callees.
+        logger: Some(unsafe { std::mem::transmute::<FixedLogger, Logger>(logger) }),
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: environment,
+    }
+}

@@ -5,9 +5,7 @@ use std::ffi::{CStr, CString, c_char};
 use std::sync::{Mutex, OnceLock};
 
 use quadleg_fmi::api;
-use quadleg_fmi::ffi::{
-    CallbackFunctions, Component, ComponentEnvironment, FmiString, Logger, Status,
-};
+use quadleg_fmi::ffi::{CallbackFunctions, Component, ComponentEnvironment, FmiString, Status};
 use quadleg_fmi::{
     Access, Bound, Capabilities, Causality, DefaultExperiment, EnumType, Enumeration, Error,
     Header, Log, LogCategory, Model, ModelInfo, Range, RealAttributes, Result, Value, Variable,
@@ -167,20 +165,7 @@ unsafe extern "C" fn logger(
 }
 
 fn callbacks() -> CallbackFunctions {
-    CallbackFunctions {
-        // SAFETY: the same leading arguments; x86-64 and aarch64 pass them alike
-        // whether or not the callee is variadic, and the FMU passes no varargs.
-        logger: Some(unsafe {
-            std::mem::transmute::<
-                unsafe extern "C" fn(ComponentEnvironment, FmiString, Status, FmiString, FmiString),
-                Logger,
-            >(logger)
-        }),
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: std::ptr::null_mut(),
-    }
+    quadleg_fmi::ffi::callbacks_with(logger, std::ptr::null_mut())
 }
 
 fn instantiate(name: &str) -> Component {

@@ -14,72 +14,9 @@ use std::time::{Duration, Instant};
 
 use quadleg::model::LegController;
 use quadleg_fmi::Model;
-use quadleg_fmi::ffi::{
-    CallbackFunctions, Component, ComponentEnvironment, FmiString, FmuState, Logger, Status,
-    ValueReference,
-};
+use quadleg_fmi::ffi::{CallbackFunctions, Component, FmiString, FmuState, Status, ValueReference};
 
-unsafe extern "C" {
-    fn fmi2Instantiate(
-        name: FmiString,
-        kind: i32,
-        guid: FmiString,
-        res: FmiString,
-        cb: *const CallbackFunctions,
-        visible: i32,
-        logging: i32,
-    ) -> Component;
-    fn fmi2FreeInstance(c: Component);
-    fn fmi2SetDebugLogging(c: Component, on: i32, n: usize, cats: *const FmiString) -> Status;
-    fn fmi2SetupExperiment(c: Component, td: i32, tol: f64, t0: f64, sd: i32, t1: f64) -> Status;
-    fn fmi2EnterInitializationMode(c: Component) -> Status;
-    fn fmi2ExitInitializationMode(c: Component) -> Status;
-    fn fmi2Terminate(c: Component) -> Status;
-    fn fmi2Reset(c: Component) -> Status;
-    fn fmi2GetReal(c: Component, vr: *const ValueReference, n: usize, v: *mut f64) -> Status;
-    fn fmi2GetInteger(c: Component, vr: *const ValueReference, n: usize, v: *mut i32) -> Status;
-    fn fmi2GetBoolean(c: Component, vr: *const ValueReference, n: usize, v: *mut i32) -> Status;
-    fn fmi2GetString(
-        c: Component,
-        vr: *const ValueReference,
-        n: usize,
-        v: *mut FmiString,
-    ) -> Status;
-    fn fmi2SetReal(c: Component, vr: *const ValueReference, n: usize, v: *const f64) -> Status;
-    fn fmi2SetInteger(c: Component, vr: *const ValueReference, n: usize, v: *const i32) -> Status;
-    fn fmi2SetBoolean(c: Component, vr: *const ValueReference, n: usize, v: *const i32) -> Status;
-    fn fmi2SetString(
-        c: Component,
-        vr: *const ValueReference,
-        n: usize,
-        v: *const FmiString,
-    ) -> Status;
-    fn fmi2GetFMUstate(c: Component, s: *mut FmuState) -> Status;
-    fn fmi2SetFMUstate(c: Component, s: FmuState) -> Status;
-    fn fmi2FreeFMUstate(c: Component, s: *mut FmuState) -> Status;
-    fn fmi2SerializedFMUstateSize(c: Component, s: FmuState, size: *mut usize) -> Status;
-    fn fmi2SerializeFMUstate(c: Component, s: FmuState, out: *mut c_char, size: usize) -> Status;
-    fn fmi2DeSerializeFMUstate(
-        c: Component,
-        bytes: *const c_char,
-        size: usize,
-        s: *mut FmuState,
-    ) -> Status;
-    fn fmi2DoStep(c: Component, t: f64, h: f64, no_prior: i32) -> Status;
-    fn fmi2CancelStep(c: Component) -> Status;
-    fn fmi2GetStatus(c: Component, kind: i32, v: *mut Status) -> Status;
-    fn fmi2GetRealStatus(c: Component, kind: i32, v: *mut f64) -> Status;
-    fn fmi2GetBooleanStatus(c: Component, kind: i32, v: *mut i32) -> Status;
-    fn fmi2GetDirectionalDerivative(
-        c: Component,
-        u: *const ValueReference,
-        nu: usize,
-        z: *const ValueReference,
-        nz: usize,
-        dz: *const f64,
-        du: *mut f64,
-    ) -> Status;
-}
+use quadleg::model::host::abi::*;
 
 /// Runs one case of this binary in a child process: its exit status and stderr,
 /// or `None` when it outlived `limit` and was killed.
@@ -127,32 +64,8 @@ fn child() {
     }
 }
 
-unsafe extern "C" fn to_stderr(
-    _: ComponentEnvironment,
-    name: FmiString,
-    status: Status,
-    _: FmiString,
-    message: FmiString,
-) {
-    // SAFETY: the FMU passes NUL-terminated strings.
-    let text = |p: FmiString| unsafe { CStr::from_ptr(p) }.to_string_lossy();
-    eprintln!("[{status:?}] {}: {}", text(name), text(message));
-}
-
 fn callbacks() -> &'static CallbackFunctions {
-    Box::leak(Box::new(CallbackFunctions {
-        // SAFETY: the same leading arguments; the FMU never passes variadic ones.
-        logger: Some(unsafe {
-            std::mem::transmute::<
-                unsafe extern "C" fn(ComponentEnvironment, FmiString, Status, FmiString, FmiString),
-                Logger,
-            >(to_stderr)
-        }),
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: std::ptr::null_mut::<c_void>(),
-    }))
+    Box::leak(Box::new(quadleg::model::host::stderr_callbacks()))
 }
 
 fn guid() -> CString {

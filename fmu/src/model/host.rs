@@ -7,71 +7,146 @@ use std::ffi::{CStr, CString, c_void};
 use super::LegController;
 use quadleg_fmi::Model;
 use quadleg_fmi::ffi::{
-    CallbackFunctions, Component, ComponentEnvironment, FmiString, Logger, Status, ValueReference,
+    CallbackFunctions, Component, ComponentEnvironment, FmiString, Status, ValueReference,
+    callbacks_with,
 };
 
-unsafe extern "C" {
-    fn fmi2Instantiate(
-        name: FmiString,
-        kind: i32,
-        guid: FmiString,
-        res: FmiString,
-        cb: *const CallbackFunctions,
-        visible: i32,
-        logging: i32,
-    ) -> Component;
-    fn fmi2FreeInstance(c: Component);
-    fn fmi2SetupExperiment(
-        c: Component,
-        tol_defined: i32,
-        tol: f64,
-        start: f64,
-        stop_defined: i32,
-        stop: f64,
-    ) -> Status;
-    fn fmi2EnterInitializationMode(c: Component) -> Status;
-    fn fmi2ExitInitializationMode(c: Component) -> Status;
-    fn fmi2DoStep(c: Component, t: f64, h: f64, no_prior: i32) -> Status;
-    fn fmi2GetReal(c: Component, vr: *const ValueReference, n: usize, v: *mut f64) -> Status;
-    fn fmi2SetReal(c: Component, vr: *const ValueReference, n: usize, v: *const f64) -> Status;
-    fn fmi2SetInteger(c: Component, vr: *const ValueReference, n: usize, v: *const i32) -> Status;
-    fn fmi2SetBoolean(c: Component, vr: *const ValueReference, n: usize, v: *const i32) -> Status;
-    fn fmi2SetString(
-        c: Component,
-        vr: *const ValueReference,
-        n: usize,
-        v: *const FmiString,
-    ) -> Status;
+/// The FMU's C functions, as a C host declares them: linked from this library.
+#[allow(clippy::too_many_arguments)]
+pub mod abi {
+    use std::ffi::c_char;
+
+    use quadleg_fmi::ffi::{
+        CallbackFunctions, Component, FmiString, FmuState, Status, ValueReference,
+    };
+
+    unsafe extern "C" {
+        pub fn fmi2Instantiate(
+            name: FmiString,
+            kind: i32,
+            guid: FmiString,
+            res: FmiString,
+            cb: *const CallbackFunctions,
+            visible: i32,
+            logging: i32,
+        ) -> Component;
+        pub fn fmi2FreeInstance(c: Component);
+        pub fn fmi2SetDebugLogging(
+            c: Component,
+            on: i32,
+            n: usize,
+            cats: *const FmiString,
+        ) -> Status;
+        pub fn fmi2SetupExperiment(
+            c: Component,
+            td: i32,
+            tol: f64,
+            t0: f64,
+            sd: i32,
+            t1: f64,
+        ) -> Status;
+        pub fn fmi2EnterInitializationMode(c: Component) -> Status;
+        pub fn fmi2ExitInitializationMode(c: Component) -> Status;
+        pub fn fmi2Terminate(c: Component) -> Status;
+        pub fn fmi2Reset(c: Component) -> Status;
+        pub fn fmi2GetReal(
+            c: Component,
+            vr: *const ValueReference,
+            n: usize,
+            v: *mut f64,
+        ) -> Status;
+        pub fn fmi2GetInteger(
+            c: Component,
+            vr: *const ValueReference,
+            n: usize,
+            v: *mut i32,
+        ) -> Status;
+        pub fn fmi2GetBoolean(
+            c: Component,
+            vr: *const ValueReference,
+            n: usize,
+            v: *mut i32,
+        ) -> Status;
+        pub fn fmi2GetString(
+            c: Component,
+            vr: *const ValueReference,
+            n: usize,
+            v: *mut FmiString,
+        ) -> Status;
+        pub fn fmi2SetReal(
+            c: Component,
+            vr: *const ValueReference,
+            n: usize,
+            v: *const f64,
+        ) -> Status;
+        pub fn fmi2SetInteger(
+            c: Component,
+            vr: *const ValueReference,
+            n: usize,
+            v: *const i32,
+        ) -> Status;
+        pub fn fmi2SetBoolean(
+            c: Component,
+            vr: *const ValueReference,
+            n: usize,
+            v: *const i32,
+        ) -> Status;
+        pub fn fmi2SetString(
+            c: Component,
+            vr: *const ValueReference,
+            n: usize,
+            v: *const FmiString,
+        ) -> Status;
+        pub fn fmi2GetFMUstate(c: Component, s: *mut FmuState) -> Status;
+        pub fn fmi2SetFMUstate(c: Component, s: FmuState) -> Status;
+        pub fn fmi2FreeFMUstate(c: Component, s: *mut FmuState) -> Status;
+        pub fn fmi2SerializedFMUstateSize(c: Component, s: FmuState, size: *mut usize) -> Status;
+        pub fn fmi2SerializeFMUstate(
+            c: Component,
+            s: FmuState,
+            out: *mut c_char,
+            size: usize,
+        ) -> Status;
+        pub fn fmi2DeSerializeFMUstate(
+            c: Component,
+            bytes: *const c_char,
+            size: usize,
+            s: *mut FmuState,
+        ) -> Status;
+        pub fn fmi2DoStep(c: Component, t: f64, h: f64, no_prior: i32) -> Status;
+        pub fn fmi2CancelStep(c: Component) -> Status;
+        pub fn fmi2GetStatus(c: Component, kind: i32, v: *mut Status) -> Status;
+        pub fn fmi2GetRealStatus(c: Component, kind: i32, v: *mut f64) -> Status;
+        pub fn fmi2GetBooleanStatus(c: Component, kind: i32, v: *mut i32) -> Status;
+        pub fn fmi2GetDirectionalDerivative(
+            c: Component,
+            u: *const ValueReference,
+            nu: usize,
+            z: *const ValueReference,
+            nz: usize,
+            dz: *const f64,
+            du: *mut f64,
+        ) -> Status;
+    }
 }
+
+use abi::*;
 
 unsafe extern "C" fn to_stderr(
     _: ComponentEnvironment,
     name: FmiString,
-    _: Status,
+    status: Status,
     _: FmiString,
     message: FmiString,
 ) {
     // SAFETY: the FMU passes NUL-terminated strings.
     let text = |p: FmiString| unsafe { CStr::from_ptr(p) }.to_string_lossy();
-    eprintln!("{}: {}", text(name), text(message));
+    eprintln!("[{status:?}] {}: {}", text(name), text(message));
 }
 
 /// The callbacks a host passes: a logger that writes to stderr.
 pub fn stderr_callbacks() -> CallbackFunctions {
-    CallbackFunctions {
-        // SAFETY: the same leading arguments; the FMU never passes variadic ones,
-        // and x86-64 and aarch64 pass fixed arguments alike to variadic callees.
-        logger: Some(unsafe {
-            std::mem::transmute::<
-                unsafe extern "C" fn(ComponentEnvironment, FmiString, Status, FmiString, FmiString),
-                Logger,
-            >(to_stderr)
-        }),
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: std::ptr::null_mut::<c_void>(),
-    }
+    callbacks_with(to_stderr, std::ptr::null_mut::<c_void>())
 }
 
 /// The value reference of a variable, by name.
