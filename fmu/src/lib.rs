@@ -1,18 +1,10 @@
-//! quadleg's controllers, path, metrics and study, and the FMI 2.0 FMU around them.
-//!
-//! Everything follows `MODEL.md`. The leg itself lives in the `quadleg-plant` crate.
+//! The leg controller as an FMI 2.0 co-simulation FMU: [`model::LegController`] on
+//! the generic `quadleg-fmi` layer, over the science of `quadleg-core`. The
+//! cdylib is what `cargo xtask fmu` ships; the rlib serves the tests.
 
-pub mod config;
-pub mod control;
-mod error;
-pub mod metrics;
+pub use quadleg_core::{
+    AnyController, ClosedLoop, Command, Config, Controller, ControllerKind, Error, Sample, config,
+    control, metrics, path, port, sim,
+};
+
 pub mod model;
-pub mod path;
-pub mod port;
-pub mod sim;
-
-pub use config::Config;
-pub use control::{AnyController, Command, Controller, ControllerKind};
-pub use error::Error;
-pub use sim::{ClosedLoop, Sample};
-pub mod study;

@@ -41,8 +41,12 @@ struct PartialLink {
     inertia: Option<f64>,
 }
 
-/// Up to three partial links, laid over Table I's.
+/// Up to three partial links, laid over Table I's, from a file a person wrote. A
+/// binary format (an FMU state) holds exactly what was serialised: three links.
 fn links_over_defaults<'de, D: serde::Deserializer<'de>>(d: D) -> Result<[Link; 3], D::Error> {
+    if !d.is_human_readable() {
+        return <[Link; 3]>::deserialize(d);
+    }
     let given: Vec<PartialLink> = Deserialize::deserialize(d)?;
     if given.len() > 3 {
         return Err(serde::de::Error::invalid_length(

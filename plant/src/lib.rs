@@ -8,6 +8,7 @@
 pub mod dynamics;
 pub mod error;
 pub mod integrate;
+#[cfg(feature = "ipc")]
 pub mod ipc;
 pub mod kinematics;
 pub mod leg;

@@ -254,6 +254,7 @@ const MODEL_IDENTIFIER: &str = "QuadLegController";
 /// `target/fmu/QuadLegController.fmu`.
 fn fmu() -> Result<PathBuf> {
     let root = root();
+    // The FMU and its file generator only: the study is another crate.
     run(cargo().args([
         "build",
         "--release",
@@ -261,14 +262,14 @@ fn fmu() -> Result<PathBuf> {
         "quadleg-fmu",
         "--lib",
         "--bin",
-        "quadleg",
+        "quadleg-fmu-files",
     ]))?;
     let target = env::var_os("CARGO_TARGET_DIR").map_or_else(|| root.join("target"), PathBuf::from);
     let release = target.join("release");
     let staging = target.join("fmu").join("staging");
     let _ = fs::remove_dir_all(&staging);
-    run(Command::new(release.join("quadleg"))
-        .args(["fmu-files", "--out"])
+    run(Command::new(release.join("quadleg-fmu-files"))
+        .arg("--out")
         .arg(&staging))?;
 
     // The shipped model description and the parameter table are generated; keep

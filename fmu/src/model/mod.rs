@@ -58,27 +58,6 @@ impl Enumeration for PlantMode {
     }
 }
 
-impl Enumeration for ControllerKind {
-    const TYPE_NAME: &'static str = "Controller";
-    const DESCRIPTION: &'static str = "The trajectory-tracking controller";
-    fn all() -> &'static [Self] {
-        &ControllerKind::ALL
-    }
-    fn code(self) -> i32 {
-        ControllerKind::code(self)
-    }
-    fn item_name(self) -> &'static str {
-        self.name()
-    }
-    fn item_description(self) -> &'static str {
-        match self {
-            Self::SMC => "sliding mode control in joint space (paper eqs. 3-11)",
-            Self::TJ => "transpose Jacobian (paper eq. 12)",
-            Self::ATJ => "adaptive transpose Jacobian (paper eqs. 16-25)",
-        }
-    }
-}
-
 /// What the outputs show at the current communication point.
 #[derive(Clone, Copy, Debug)]
 pub struct View {

@@ -4,7 +4,7 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use quadleg::study::{Scenario, output, run_study};
+use quadleg_study::study::{Scenario, output, run_study};
 
 fn temp_dir(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("quadleg-test-{name}-{}", std::process::id()));
@@ -54,7 +54,7 @@ fn the_paper_scenario_has_the_papers_runs() {
     assert_eq!(s.controller_kinds().unwrap().len(), 3);
     assert_eq!(
         s.model,
-        quadleg::Config::default(),
+        quadleg_study::Config::default(),
         "the shipped file overrides nothing"
     );
 }
@@ -145,12 +145,13 @@ fn study_results_agree_with_a_single_run() {
     let study = run_study(&scenario, false).unwrap();
     let case = scenario.cases()[1];
     let single =
-        quadleg::study::run_case(&scenario, quadleg::ControllerKind::ATJ, &case, false).unwrap();
+        quadleg_study::study::run_case(&scenario, quadleg_study::ControllerKind::ATJ, &case, false)
+            .unwrap();
     let same = study
         .runs
         .iter()
         .find(|r| {
-            r.record.controller == quadleg::ControllerKind::ATJ
+            r.record.controller == quadleg_study::ControllerKind::ATJ
                 && r.record.deviation_mm == case.deviation_mm
                 && r.record.mass_uncertainty == 0.0
         })
@@ -296,7 +297,7 @@ fn defaults_prints_a_scenario_that_parses_back() {
 /// Every omitted key keeps its default, at every level; unknown keys stay errors.
 #[test]
 fn partial_scenarios_keep_every_default() {
-    use quadleg::study::scenario::Scenario;
+    use quadleg_study::study::scenario::Scenario;
     assert_eq!(
         Scenario::paper(),
         Scenario::default(),

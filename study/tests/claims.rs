@@ -1,8 +1,8 @@
 //! Each claim rule on inputs that make it true and inputs that make it false.
 
-use quadleg::ControllerKind::{self, ATJ, SMC, TJ};
-use quadleg::study::claims::{claim1, claim2, claim3, claim4, claim5};
-use quadleg::study::results::{RunRecord, StudyResults};
+use quadleg_study::ControllerKind::{self, ATJ, SMC, TJ};
+use quadleg_study::study::claims::{claim1, claim2, claim3, claim4, claim5};
+use quadleg_study::study::results::{RunRecord, StudyResults};
 
 const NOMINAL: [f64; 3] = [20.0, 4.0, -12.0];
 const DEVIATIONS: [[f64; 3]; 3] = [[0.0, 0.0, 0.0], [10.0, 2.0, -6.0], [20.0, 4.0, -12.0]];

@@ -3,8 +3,8 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
-use quadleg::study::{Scenario, run_study};
-use quadleg::{ClosedLoop, Config, ControllerKind};
+use quadleg_study::study::{Scenario, run_study};
+use quadleg_study::{ClosedLoop, Config, ControllerKind};
 
 fn tick(c: &mut Criterion) {
     let config = Config::default();

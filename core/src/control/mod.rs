@@ -21,6 +21,7 @@ pub use tj::{Tj, transpose_jacobian_law};
 use crate::Error;
 use crate::config::Config;
 use crate::path::Path;
+use quadleg_fmi::Enumeration;
 
 /// What a controller outputs each tick: the torque and the Cartesian gains it used.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -89,6 +90,28 @@ impl FromStr for ControllerKind {
                     "unknown controller `{s}`: expected one of SMC, TJ, ATJ"
                 ))
             })
+    }
+}
+
+/// The FMU shows the controller as an enumeration whose items are these variants.
+impl Enumeration for ControllerKind {
+    const TYPE_NAME: &'static str = "Controller";
+    const DESCRIPTION: &'static str = "The trajectory-tracking controller";
+    fn all() -> &'static [Self] {
+        &Self::ALL
+    }
+    fn code(self) -> i32 {
+        Self::code(self)
+    }
+    fn item_name(self) -> &'static str {
+        self.name()
+    }
+    fn item_description(self) -> &'static str {
+        match self {
+            Self::SMC => "sliding mode control in joint space (paper eqs. 3-11)",
+            Self::TJ => "transpose Jacobian (paper eq. 12)",
+            Self::ATJ => "adaptive transpose Jacobian (paper eqs. 16-25)",
+        }
     }
 }
 

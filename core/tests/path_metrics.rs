@@ -2,9 +2,9 @@
 
 use std::f64::consts::PI;
 
-use quadleg::config::PathConfig;
-use quadleg::metrics::Metrics;
-use quadleg::path::{Path, TimeLaw};
+use quadleg_core::config::PathConfig;
+use quadleg_core::metrics::Metrics;
+use quadleg_core::path::{Path, TimeLaw};
 use quadleg_plant::Vec3;
 
 #[test]

@@ -5,7 +5,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::{Parser, Subcommand};
-use quadleg::study::{self, Scenario};
+use quadleg_study::study::{self, Scenario};
 
 #[derive(Parser)]
 #[command(
@@ -34,11 +34,6 @@ enum Command {
     },
     /// Print the default scenario, with every model parameter, as TOML.
     Defaults,
-    /// Write the FMU's modelDescription.xml and documentation/index.html into DIR.
-    FmuFiles {
-        #[arg(long)]
-        out: PathBuf,
-    },
 }
 
 fn main() -> ExitCode {
@@ -51,7 +46,7 @@ fn main() -> ExitCode {
     }
 }
 
-fn run(cli: Cli) -> Result<(), quadleg::Error> {
+fn run(cli: Cli) -> Result<(), quadleg_study::Error> {
     match cli.command {
         Command::Study {
             out,
@@ -86,31 +81,9 @@ fn run(cli: Cli) -> Result<(), quadleg::Error> {
             }
             Ok(())
         }
-        Command::FmuFiles { out } => {
-            let io = |e: std::io::Error| {
-                quadleg::Error::Config(format!("cannot write to {}: {e}", out.display()))
-            };
-            std::fs::create_dir_all(out.join("documentation")).map_err(io)?;
-            std::fs::write(
-                out.join("modelDescription.xml"),
-                quadleg::model::model_description(),
-            )
-            .map_err(io)?;
-            std::fs::write(
-                out.join("documentation/index.html"),
-                quadleg::model::docs::index_html(),
-            )
-            .map_err(io)?;
-            std::fs::write(
-                out.join("parameters.md"),
-                quadleg::config::params::markdown(),
-            )
-            .map_err(io)?;
-            Ok(())
-        }
         Command::Defaults => {
             let text = toml::to_string_pretty(&Scenario::paper())
-                .map_err(|e| quadleg::Error::Config(e.to_string()))?;
+                .map_err(|e| quadleg_study::Error::Config(e.to_string()))?;
             print!("{text}");
             Ok(())
         }

@@ -3,11 +3,11 @@
 use std::f64::consts::FRAC_PI_2;
 
 use nalgebra::{Matrix2, Vector2};
-use quadleg::config::{AtjConfig, Config, PathConfig, SmcConfig, TjConfig};
-use quadleg::control::reference_model::{ReferenceModel, discretise};
-use quadleg::control::{AdaptiveGains, Atj, Controller, Smc, Tj};
-use quadleg::path::Path;
-use quadleg::{ClosedLoop, ControllerKind};
+use quadleg_core::config::{AtjConfig, Config, PathConfig, SmcConfig, TjConfig};
+use quadleg_core::control::reference_model::{ReferenceModel, discretise};
+use quadleg_core::control::{AdaptiveGains, Atj, Controller, Smc, Tj};
+use quadleg_core::path::Path;
+use quadleg_core::{ClosedLoop, ControllerKind};
 use quadleg_plant::dynamics::{inverse_dynamics, mass_matrix};
 use quadleg_plant::kinematics::{fk, ik};
 use quadleg_plant::{Leg, Vec3};
@@ -259,7 +259,7 @@ fn smc_keeps_the_nominal_model_under_mass_uncertainty() {
     let mut config = Config::default();
     config.plant.mass_uncertainty = 0.25;
     let sim = ClosedLoop::new(&config, ControllerKind::SMC).unwrap();
-    let quadleg::AnyController::Smc(smc) = &sim.controller else {
+    let quadleg_core::AnyController::Smc(smc) = &sim.controller else {
         panic!("an SMC controller")
     };
     assert_eq!(smc.leg, Leg::default());

@@ -1,0 +1,9 @@
+//! The study of MODEL.md §7 on [`quadleg_core`]: scenarios, the parallel runner,
+//! the claims, the report and the figures.
+
+pub use quadleg_core::{
+    AnyController, ClosedLoop, Command, Config, Controller, ControllerKind, Error, Sample, config,
+    control, metrics, path, port, sim,
+};
+
+pub mod study;
