@@ -30,6 +30,14 @@ def zenoh_keys(leg):
     return {"telemetry": f"quadleg/{leg}/telemetry", "status": f"quadleg/{leg}/status", "alive": f"quadleg/{leg}/alive"}
 
 
+# The telemetry service's settings: a peer that opens or creates it asks for exactly these.
+TELEMETRY_SETTINGS = {"subscriber_max_buffer_size": 2048, "history_size": 2048, "max_subscribers": 8, "max_publishers": 4, "max_nodes": 16}
+# The wake-up event all telemetry publishers notify: its name, settings and event ids.
+TELEMETRY_WAKE = "quadleg/telemetry/wake"
+TELEMETRY_WAKE_SETTINGS = {"max_nodes": 128, "max_notifiers": 128, "max_listeners": 8, "event_id_max_value": 2}
+WAKE_SAMPLES, WAKE_ANNOUNCED = 1, 2
+
+
 class PlantParams(ctypes.Structure):
     """136 bytes."""
 

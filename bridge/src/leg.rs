@@ -21,12 +21,15 @@ use crate::wire::{self, RECORD, SCHEMA};
 
 type S = ipc::Service;
 
-/// Rate control: publish every `decimate`-th sample, `batch` records per message.
+/// Rate control: publish every `decimate`-th sample. With `batch` = 1 (the
+/// default) batching is adaptive: whatever is waiting goes out as one message, up
+/// to `max_batch` records. With `batch` = N > 1, messages hold exactly N records,
+/// and a partial batch goes out after `flush`.
 #[derive(Clone, Copy, Debug)]
 pub struct Rate {
     pub decimate: u64,
     pub batch: usize,
-    /// A partial batch goes out after this long.
+    pub max_batch: usize,
     pub flush: Duration,
 }
 
@@ -143,12 +146,18 @@ impl BridgedLeg {
                     self.batch_started = Instant::now();
                 }
                 wire::encode(&t, &mut self.batch);
-                if self.batch.len() >= rate.batch * RECORD {
+                let chunk = if rate.batch > 1 {
+                    rate.batch
+                } else {
+                    rate.max_batch
+                };
+                if self.batch.len() >= chunk * RECORD {
                     self.flush()?;
                 }
             }
         }
-        if !self.batch.is_empty() && self.batch_started.elapsed() >= rate.flush {
+        let due = rate.batch <= 1 || self.batch_started.elapsed() >= rate.flush;
+        if !self.batch.is_empty() && due {
             self.flush()?;
         }
         Ok(n)

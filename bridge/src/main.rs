@@ -22,6 +22,12 @@ use quadleg_plant::ipc::node;
 use zenoh::Wait;
 
 use leg::{BridgedLeg, Rate};
+use quadleg_plant::ipc::telemetry::{open_wake, wake};
+
+/// The longest the bridge sleeps without a wake-up.
+const TICK: Duration = Duration::from_millis(10);
+/// How often it looks for legs without an announcement (one that started before it).
+const RESCAN: Duration = Duration::from_secs(1);
 
 #[derive(Parser)]
 #[command(
@@ -39,15 +45,17 @@ struct Cli {
     /// Publish every Nth sample only.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
     decimate: u64,
-    /// Samples per zenoh message.
+    /// Exactly N samples per zenoh message (a partial batch waits --flush-ms). The
+    /// default, 1, batches adaptively: whatever is waiting goes out as one message.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=1024))]
     batch: u64,
-    /// Send a partial batch after this many milliseconds.
+    /// The most samples in one adaptive message; the default, 240, fills one
+    /// 64-KiB zenoh batch without fragmenting.
+    #[arg(long, default_value_t = 240, value_parser = clap::value_parser!(u64).range(1..=4096))]
+    max_batch: u64,
+    /// Send a partial fixed-size batch after this many milliseconds.
     #[arg(long, default_value_t = 10)]
     flush_ms: u64,
-    /// How often to poll iceoryx2 for samples, in microseconds.
-    #[arg(long, default_value_t = 200)]
-    poll_us: u64,
 }
 
 fn main() -> ExitCode {
@@ -104,11 +112,18 @@ fn run(cli: &Cli) -> Result<(), String> {
     let rate = Rate {
         decimate: cli.decimate,
         batch: cli.batch as usize,
+        max_batch: cli.max_batch as usize,
         flush: Duration::from_millis(cli.flush_ms),
     };
-    let poll = Duration::from_micros(cli.poll_us);
+    // Publishers notify this event when they publish (SAMPLES) and when they start
+    // (ANNOUNCED): the bridge sleeps on it instead of polling.
+    let wake = open_wake(&node)?
+        .listener_builder()
+        .create()
+        .map_err(|e| format!("cannot listen on the telemetry wake-up event: {e:?}"))?;
     let mut legs: BTreeMap<LegName, BridgedLeg> = BTreeMap::new();
-    let mut last_discovery = Instant::now() - Duration::from_secs(1);
+    let mut last_discovery = Instant::now() - Duration::from_secs(10);
+    let mut last_gone_check = Instant::now();
     let where_ = cli
         .config
         .as_ref()
@@ -120,7 +135,12 @@ fn run(cli: &Cli) -> Result<(), String> {
         std::process::id()
     );
     while !stop.load(Ordering::Relaxed) {
-        if last_discovery.elapsed() >= Duration::from_millis(100) {
+        let mut announced = false;
+        // Sleep until a publisher wakes us; a partial fixed-size batch or the
+        // stop flag is looked at within TICK.
+        wake.timed_wait(|a| announced |= a.id == wake::ANNOUNCED, TICK)
+            .map_err(|e| format!("telemetry wake-up event: {e:?}"))?;
+        if announced || last_discovery.elapsed() >= RESCAN {
             last_discovery = Instant::now();
             for leg in discover(node.config())? {
                 if let std::collections::btree_map::Entry::Vacant(slot) = legs.entry(leg.clone()) {
@@ -133,6 +153,12 @@ fn run(cli: &Cli) -> Result<(), String> {
                     }
                 }
             }
+        }
+        for b in legs.values_mut() {
+            b.pump(&rate)?;
+        }
+        if last_gone_check.elapsed() >= Duration::from_millis(100) {
+            last_gone_check = Instant::now();
             legs.retain(|leg, b| {
                 let gone = b.gone(Duration::from_millis(500));
                 if gone {
@@ -140,13 +166,6 @@ fn run(cli: &Cli) -> Result<(), String> {
                 }
                 !gone
             });
-        }
-        let mut busy = false;
-        for b in legs.values_mut() {
-            busy |= b.pump(&rate)? > 0;
-        }
-        if !busy {
-            std::thread::sleep(poll);
         }
     }
     drop(legs);

@@ -25,6 +25,16 @@ pub fn loopback(port: u16) -> Result<Config, String> {
     set(&mut c, "connect/endpoints", "[]")?;
     set(&mut c, "scouting/multicast/enabled", "false")?;
     set(&mut c, "scouting/gossip/enabled", "false")?;
+    // Room for bursts: an unpaced FMU publishes 25 000 samples a second, and a
+    // subscriber on a busy machine may stall for tens of milliseconds. Sixteen
+    // 64-KiB batches, and 20 ms of patience before a message is dropped; the
+    // control loop never waits for any of this, only the bridge does.
+    set(&mut c, "transport/link/tx/queue/size/data", "16")?;
+    set(
+        &mut c,
+        "transport/link/tx/queue/congestion_control/drop/wait_before_drop",
+        "20000",
+    )?;
     Ok(c)
 }
 

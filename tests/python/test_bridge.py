@@ -242,3 +242,37 @@ def test_a_bad_config_file_is_a_clear_error(tmp_path):
     r = subprocess.run([str(BRIDGE), "--config", str(bad)], capture_output=True, text=True, timeout=20)
     assert r.returncode == 1
     assert f"cannot use zenoh config {bad}" in r.stderr, r.stderr
+
+
+def unpaced_run(slave, leg, name):
+    """A whole 3-s shm run at the FMU's full speed, as fmpy users run it."""
+    s = shm_fmu(slave, leg, name=name, controller=CODES["TJ"])
+    for k in range(3000):
+        s.fmu.doStep(k * T, T)
+    failures = s.fmu.getInteger([s.vr["telemetry_failures"]])[0]
+    s.close()
+    return failures
+
+
+def test_ten_unpaced_runs_under_load_lose_nothing(slave, plant, bridge, cpu_load):
+    """Discovery misses no run however short, and nothing is lost on the way, with
+    the bridge on its defaults and both cores busy with stress-ng."""
+    legs = [unique_leg("fast") for _ in range(10)]
+    plant(*legs)
+    b = bridge()
+    lost = {}
+    with zenoh_client(b.port) as session:
+        for i, leg in enumerate(legs):
+            got = Collector(session, f"quadleg/{leg}/telemetry")
+            started = time.perf_counter()
+            assert unpaced_run(slave, leg, f"fast{i}") == 0
+            took = time.perf_counter() - started
+            deadline = time.monotonic() + 10
+            while len(got.records) < 3000 and time.monotonic() < deadline:
+                time.sleep(0.01)
+            seqs = [r[2] for r in got.records]
+            if seqs != list(range(3000)):
+                lost[leg] = (len(seqs), 3000 - len(set(seqs)), f"{took:.2f} s")
+            got.sub.undeclare()
+    assert cpu_load.poll() is None, "the load ran throughout"
+    assert not lost, f"runs with lost samples (received, missing, run time): {lost}"

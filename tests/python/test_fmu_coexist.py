@@ -9,7 +9,7 @@ import iceoryx2 as iox2
 import pytest
 
 from conftest import CODES, PLANT_MODES, unique_leg
-from quadleg_ipc import Telemetry, services
+from quadleg_ipc import TELEMETRY_SETTINGS, Telemetry, services
 
 T = 1e-3
 TICKS = 3000
@@ -27,17 +27,11 @@ class Ping(ctypes.Structure):
 
 def telemetry_service(node, leg):
     """The telemetry service with the settings the FMU opens it with (docs/ipc.md)."""
-    return (
-        node.service_builder(iox2.ServiceName.new(services(leg)["telemetry"]))
-        .publish_subscribe(Telemetry)
-        .enable_safe_overflow(True)
-        .subscriber_max_buffer_size(256)
-        .history_size(256)
-        .max_subscribers(8)
-        .max_publishers(4)
-        .max_nodes(16)
-        .open_or_create()
-    )
+    b = node.service_builder(iox2.ServiceName.new(services(leg)["telemetry"])).publish_subscribe(Telemetry)
+    b = b.enable_safe_overflow(True)
+    for setting, value in TELEMETRY_SETTINGS.items():
+        b = getattr(b, setting)(value)
+    return b.open_or_create()
 
 
 def drain(subscriber, into):

@@ -415,6 +415,25 @@ pub fn python_module() -> String {
         f(&keys.status),
         f(&keys.alive)
     );
+    use super::telemetry as tm;
+    let _ = writeln!(
+        s,
+        "# The telemetry service's settings: a peer that opens or creates it asks for exactly these.\n\
+         TELEMETRY_SETTINGS = {{\"subscriber_max_buffer_size\": {b}, \"history_size\": {b}, \"max_subscribers\": {}, \"max_publishers\": {}, \"max_nodes\": {}}}\n\
+         # The wake-up event all telemetry publishers notify: its name, settings and event ids.\n\
+         TELEMETRY_WAKE = \"{}\"\n\
+         TELEMETRY_WAKE_SETTINGS = {{\"max_nodes\": {w}, \"max_notifiers\": {w}, \"max_listeners\": {}, \"event_id_max_value\": 2}}\n\
+         WAKE_SAMPLES, WAKE_ANNOUNCED = {}, {}\n\n",
+        tm::MAX_SUBSCRIBERS,
+        tm::MAX_PUBLISHERS,
+        tm::MAX_NODES,
+        super::names::TELEMETRY_WAKE,
+        tm::MAX_SUBSCRIBERS,
+        tm::wake::SAMPLES.as_value(),
+        tm::wake::ANNOUNCED.as_value(),
+        b = tm::SUBSCRIBER_BUFFER,
+        w = tm::WAKE_PORTS,
+    );
     for m in MESSAGES {
         m.python_class(&mut s);
     }

@@ -37,6 +37,10 @@ impl fmt::Display for LegName {
 /// The root of every quadleg service name.
 pub const ROOT: &str = "quadleg";
 
+/// The event every telemetry publisher notifies, for all legs: readers such as the
+/// bridge sleep on it instead of polling.
+pub const TELEMETRY_WAKE: &str = "quadleg/telemetry/wake";
+
 /// The zenoh key expressions of one leg (see `docs/telemetry.md`).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ZenohKeys {

@@ -1,17 +1,21 @@
 //! The controller's telemetry publisher: one sample per control tick on
 //! `quadleg/<leg>/telemetry`, never waiting for any subscriber.
 
+use std::time::{Duration, Instant};
+
+use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::prelude::*;
 
-use super::names::{LegName, Services};
+use super::names::{LegName, Services, TELEMETRY_WAKE};
 use super::node::{Role, node, service_name};
 use super::{PROTOCOL_VERSION, Telemetry};
 
 type S = ipc_threadsafe::Service;
 
-/// Room for a subscriber that polls every quarter second at 1 kHz.
-pub const SUBSCRIBER_BUFFER: usize = 256;
+/// Room for a reader that stalls 80 ms while an unpaced FMU publishes at 25 kHz,
+/// and a history that covers the first 80 ms of a run for a reader that joins late.
+pub const SUBSCRIBER_BUFFER: usize = 2048;
 pub const MAX_SUBSCRIBERS: usize = 8;
 pub const MAX_PUBLISHERS: usize = 4;
 pub const MAX_NODES: usize = 16;
@@ -27,8 +31,8 @@ pub fn open_service<T: Service>(
         .publish_subscribe::<Telemetry>()
         .enable_safe_overflow(true)
         .subscriber_max_buffer_size(SUBSCRIBER_BUFFER)
-        // A reader that joins late (the bridge discovers legs every 100 ms) first
-        // gets the newest samples it missed, up to a full buffer.
+        // A reader that joins late (the bridge, woken by the announcement) first
+        // gets the samples it missed, up to a full buffer.
         .history_size(SUBSCRIBER_BUFFER)
         .max_subscribers(MAX_SUBSCRIBERS)
         .max_publishers(MAX_PUBLISHERS)
@@ -37,9 +41,39 @@ pub fn open_service<T: Service>(
         .map_err(|e| format!("cannot open {name}: {e:?}"))
 }
 
+/// The [`TELEMETRY_WAKE`] event ids.
+pub mod wake {
+    use iceoryx2::prelude::EventId;
+    /// Samples were published.
+    pub const SAMPLES: EventId = EventId::new(1);
+    /// A publisher started: a new leg may have appeared.
+    pub const ANNOUNCED: EventId = EventId::new(2);
+    /// A publisher notifies SAMPLES at most this often.
+    pub const INTERVAL: std::time::Duration = std::time::Duration::from_micros(50);
+}
+
+/// Opens the [`TELEMETRY_WAKE`] event, creating it if needed.
+pub fn open_wake<T: Service>(
+    node: &Node<T>,
+) -> Result<iceoryx2::service::port_factory::event::PortFactory<T>, String> {
+    node.service_builder(&service_name(TELEMETRY_WAKE)?)
+        .event()
+        .max_nodes(WAKE_PORTS)
+        .max_notifiers(WAKE_PORTS)
+        .max_listeners(MAX_SUBSCRIBERS)
+        .event_id_max_value(2)
+        .open_or_create()
+        .map_err(|e| format!("cannot open {TELEMETRY_WAKE}: {e:?}"))
+}
+
+/// Publishers (and their nodes) the shared wake-up event has room for.
+pub const WAKE_PORTS: usize = 128;
+
 pub struct TelemetryPublisher {
     publisher: Publisher<S, Telemetry, ()>,
     seq: u64,
+    /// Wakes readers; none if the event could not be opened (readers then poll).
+    wake: Option<(Notifier<S>, Instant)>,
     _service: iceoryx2::service::port_factory::publish_subscribe::PortFactory<S, Telemetry, ()>,
     _node: Node<S>,
 }
@@ -53,9 +87,21 @@ impl TelemetryPublisher {
             .backpressure_strategy(BackpressureStrategy::DiscardData)
             .create()
             .map_err(|e| format!("cannot publish telemetry of leg `{leg}`: {e:?}"))?;
+        // Announce the leg, then wake readers as samples come. A failure here costs
+        // readers their wake-ups, never the controller its telemetry.
+        let wake = open_wake(&node)
+            .ok()
+            .and_then(|w| w.notifier_builder().create().ok());
+        if let Some(n) = &wake {
+            let _ = n.notify_with_custom_event_id(wake::ANNOUNCED);
+        }
+        let long_ago = Instant::now()
+            .checked_sub(Duration::from_secs(1))
+            .unwrap_or_else(Instant::now);
         Ok(Self {
             publisher,
             seq: 0,
+            wake: wake.map(|n| (n, long_ago)),
             _service: service,
             _node: node,
         })
@@ -74,7 +120,14 @@ impl TelemetryPublisher {
             .map_err(|e| format!("telemetry loan failed: {e:?}"))?;
         slot.write_payload(sample)
             .send()
-            .map(|_| ())
-            .map_err(|e| format!("telemetry send failed: {e:?}"))
+            .map_err(|e| format!("telemetry send failed: {e:?}"))?;
+        if let Some((notifier, last)) = &mut self.wake {
+            let now = Instant::now();
+            if now - *last >= wake::INTERVAL {
+                let _ = notifier.notify_with_custom_event_id(wake::SAMPLES);
+                *last = now;
+            }
+        }
+        Ok(())
     }
 }
