@@ -64,8 +64,8 @@ def loop_run(leg, ticks):
 def main():
     rate_run(1000, 10)
     rate_run(10000, 10)
+    rate_run(25000, 4)
     rate_run(10000, 10, "--batch", "10")
-    rate_run(10000, 10, "--batch", "10", "--poll-us", "1000")
     leg = unique_leg("loop")
     plant = PlantProcess(leg)
     without = loop_run(leg, 10000)
