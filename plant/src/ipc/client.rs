@@ -173,8 +173,13 @@ impl PlantLink {
             req.flags |= flags::NOTIFY;
         }
         let sent_at = Instant::now();
-        self.requests
-            .send_copy(req)
+        // Zero-copy: the request is written once, into the shared segment.
+        let slot = self
+            .requests
+            .loan_uninit()
+            .map_err(|e| format!("cannot send to the plant of leg `{}`: {e:?}", self.leg))?;
+        slot.write_payload(req)
+            .send()
             .map_err(|e| format!("cannot send to the plant of leg `{}`: {e:?}", self.leg))?;
         // A plant idle for long sleeps on its wake-up event.
         let plant_may_sleep = self

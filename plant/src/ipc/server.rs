@@ -234,7 +234,10 @@ impl LegServer {
             drop(sample);
             let resp = self.state.handle(&req);
             self.responses
-                .send_copy(resp)
+                .loan_uninit()
+                .map_err(|e| format!("loan on leg {}: {e:?}", self.leg))?
+                .write_payload(resp)
+                .send()
                 .map_err(|e| format!("send on leg {}: {e:?}", self.leg))?;
             if req.flags & flags::NOTIFY != 0 {
                 // A stale controller may be gone already; that is not the plant's error.
