@@ -78,7 +78,7 @@ impl Base for f64 {
     }
     fn check<M: Model>(var: &Variable<M>, &x: &Self) -> Result<(), Error> {
         let Value::Real(attrs, _) = &var.value else {
-            unreachable!("access() matched a Real")
+            return Ok(()); // not a Real: find() refused it before any check
         };
         if !x.is_finite() {
             return Err(Error::error(format!(
@@ -724,11 +724,13 @@ pub unsafe fn free_fmu_state<M: Model>(c: Component, state: *mut FmuState) -> St
         if slot.is_null() {
             return Ok(Status::Ok);
         }
+        // live_state says what *slot is when it is no live state.
         live_state::<M>(*slot, "*FMUstate")?;
-        let Some(Kind::State { owner }) = handles::kind_of::<M>(*slot as usize) else {
-            unreachable!("live_state checked the kind")
-        };
-        handles::unregister::<M>(*slot as usize, Kind::State { owner });
+        let unregistered = handles::kind_of::<M>(*slot as usize)
+            .is_some_and(|kind| handles::unregister::<M>(*slot as usize, kind));
+        if !unregistered {
+            return Err(Error::error("`*FMUstate` is not a live state of this FMU"));
+        }
         // SAFETY: it was a live state from Box::into_raw, now unregistered, so it is
         // freed exactly once, here.
         drop(unsafe { Box::from_raw((*slot).cast::<Snapshot<M>>()) });
