@@ -268,7 +268,7 @@ impl Param {
 pub fn markdown() -> String {
     let mut s = String::from(
         "# Parameters\n\n\
-         Generated from `fmu/src/config/params.rs` by `cargo xtask fmu`; a test fails when this copy is stale.\n\n\
+         Generated from `core/src/config/params.rs` by `cargo xtask fmu`; a test fails when this copy is stale.\n\n\
          Each parameter has one range, checked by the scenario loader and by the FMU alike. \
          In a scenario file, set it under `[model]` by its key (link parameters as \
          `[[model.leg.links]]` entries); in the FMU, by its variable. \
