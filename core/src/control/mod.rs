@@ -59,11 +59,6 @@ impl ControllerKind {
         self as i32
     }
 
-    /// The controller with [`Self::code`] `code`.
-    pub fn from_code(code: i32) -> Option<Self> {
-        Self::ALL.into_iter().find(|k| k.code() == code)
-    }
-
     pub fn name(self) -> &'static str {
         match self {
             Self::SMC => "SMC",

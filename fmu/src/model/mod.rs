@@ -226,10 +226,14 @@ impl LegController {
             self.resync = true;
         }
         if self.resync {
-            let Some(run) = &self.run else {
+            let Some(run) = &mut self.run else {
                 return Err("the FMU is not initialized".into());
             };
-            let sim = &run.sim;
+            let sim = &mut run.sim;
+            // A new run or a deserialized state has no link in its port yet.
+            if let Port::Shm(remote) = &mut sim.port {
+                remote.link.clone_from(&self.links.plant);
+            }
             let state = State {
                 q: sim.sample.q,
                 qd: sim.sample.qd,
@@ -324,12 +328,6 @@ impl Model for LegController {
         let inputs = self.inputs;
         let controller = self.controller;
         let run = self.run.as_mut().ok_or("the FMU is not initialized")?;
-        if let Port::Shm(remote) = &mut run.sim.port {
-            // A deserialized state has no link yet.
-            if remote.link.is_none() {
-                remote.link = self.links.plant.clone();
-            }
-        }
         for _ in 0..ticks as u64 {
             if let Port::External(measured) = &mut run.sim.port {
                 measured.state = inputs;

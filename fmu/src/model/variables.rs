@@ -100,16 +100,12 @@ fn param(key: &str) -> Vec<Var> {
             ),
         )],
         Field::Count(get) => {
-            let range = whole(
-                p.range.min.map_or(0, |b| b.value as i32),
-                p.range.max.map_or(i32::MAX, |b| b.value as i32),
-            );
             vec![Var::new(
                 p.fmi,
                 Causality::Parameter,
                 p.description,
                 Value::Integer(
-                    range,
+                    p.range,
                     Access::read_write(
                         move |m: &mut Fmu| i32::try_from(*get(&mut m.config)).unwrap_or(i32::MAX),
                         // The range checked v >= 1.
