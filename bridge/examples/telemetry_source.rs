@@ -6,6 +6,9 @@
 //! - `loop LEG TICKS`: a control loop at 1 kHz, as on a robot, against
 //!   `quadleg-plant --leg LEG`, publishing telemetry every tick as the FMU does;
 //!   prints its round-trip percentiles.
+//! - `zenoh LEG PORT RATE SECONDS`: the anchor without iceoryx2 or the bridge: a
+//!   bare zenoh peer on `tcp/127.0.0.1:PORT` puts one stamped record per message
+//!   on `quadleg/LEG/telemetry`, at RATE.
 
 use std::time::{Duration, Instant};
 
@@ -45,6 +48,50 @@ fn source(leg: &LegName, rate: f64, seconds: f64) {
                 ..Telemetry::default()
             })
             .unwrap();
+    }
+    println!(
+        "published {n} samples in {:.3} s",
+        start.elapsed().as_secs_f64()
+    );
+    std::thread::sleep(Duration::from_millis(500));
+}
+
+/// A zenoh peer on loopback only, as the bridge's defaults.
+fn zenoh_anchor(leg: &LegName, port: u16, rate: f64, seconds: f64) {
+    use zenoh::Wait;
+    let mut c = zenoh::Config::default();
+    for (key, value) in [
+        ("mode", r#""peer""#.to_string()),
+        ("listen/endpoints", format!(r#"["tcp/127.0.0.1:{port}"]"#)),
+        ("connect/endpoints", "[]".to_string()),
+        ("scouting/multicast/enabled", "false".to_string()),
+        ("scouting/gossip/enabled", "false".to_string()),
+    ] {
+        c.insert_json5(key, &value).unwrap();
+    }
+    let session = zenoh::open(c).wait().unwrap();
+    let publisher = session
+        .declare_publisher(format!("quadleg/{leg}/telemetry"))
+        .congestion_control(zenoh::qos::CongestionControl::Drop)
+        .express(std::env::var_os("EXPRESS").is_some())
+        .wait()
+        .unwrap();
+    // Ready: the benchmark connects its subscriber now.
+    println!("ready");
+    std::thread::sleep(Duration::from_millis(1500));
+    let n = (rate * seconds) as u64;
+    let period = Duration::from_secs_f64(1.0 / rate);
+    let start = Instant::now();
+    for k in 0..n {
+        let due = start + period * k as u32;
+        while Instant::now() < due {
+            std::hint::spin_loop();
+        }
+        // One record of the bridge's layout: seq at byte 8, t at byte 24.
+        let mut record = vec![0u8; 264];
+        record[8..16].copy_from_slice(&k.to_le_bytes());
+        record[24..32].copy_from_slice(&monotonic().to_le_bytes());
+        publisher.put(record).wait().unwrap();
     }
     println!(
         "published {n} samples in {:.3} s",
@@ -108,6 +155,12 @@ fn main() {
     match args[0].as_str() {
         "source" => source(&leg, args[2].parse().unwrap(), args[3].parse().unwrap()),
         "loop" => control_loop(&leg, args[2].parse().unwrap()),
+        "zenoh" => zenoh_anchor(
+            &leg,
+            args[2].parse().unwrap(),
+            args[3].parse().unwrap(),
+            args[4].parse().unwrap(),
+        ),
         other => panic!("unknown mode {other}"),
     }
 }

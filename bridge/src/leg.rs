@@ -73,6 +73,7 @@ impl BridgedLeg {
         let publisher = session
             .declare_publisher(key.clone())
             .congestion_control(CongestionControl::Drop)
+            .express(true)
             .encoding(Encoding::APPLICATION_OCTET_STREAM.with_schema(SCHEMA))
             .wait()
             .map_err(|e| format!("cannot declare zenoh publisher {key}: {e}"))?;

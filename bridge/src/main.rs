@@ -14,6 +14,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use clap::Parser;
+use iceoryx2::port::listener::ListenerWaitError;
 use iceoryx2::prelude::*;
 use iceoryx2::service::static_config::messaging_pattern::MessagingPattern as Pattern;
 use quadleg_plant::ipc::Telemetry;
@@ -138,8 +139,12 @@ fn run(cli: &Cli) -> Result<(), String> {
         let mut announced = false;
         // Sleep until a publisher wakes us; a partial fixed-size batch or the
         // stop flag is looked at within TICK.
-        wake.timed_wait(|a| announced |= a.id == wake::ANNOUNCED, TICK)
-            .map_err(|e| format!("telemetry wake-up event: {e:?}"))?;
+        match wake.timed_wait(|a| announced |= a.id == wake::ANNOUNCED, TICK) {
+            Ok(_) => {}
+            // SIGINT or SIGTERM arrived while asleep: the stop flag is set.
+            Err(ListenerWaitError::InterruptSignal) => continue,
+            Err(e) => return Err(format!("telemetry wake-up event: {e:?}")),
+        }
         if announced || last_discovery.elapsed() >= RESCAN {
             last_discovery = Instant::now();
             for leg in discover(node.config())? {

@@ -276,3 +276,13 @@ def test_ten_unpaced_runs_under_load_lose_nothing(slave, plant, bridge, cpu_load
             got.sub.undeclare()
     assert cpu_load.poll() is None, "the load ran throughout"
     assert not lost, f"runs with lost samples (received, missing, run time): {lost}"
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_a_signal_stops_the_bridge_cleanly(slave, bridge, sig):
+    """A signal that lands while the bridge sleeps on its wake-up event is a stop,
+    not an error: exit 0 and a last line that says so."""
+    b = bridge()
+    time.sleep(0.3)
+    assert b.kill(sig) == 0
+    assert b.proc.stderr.read().strip().splitlines()[-1] == "quadleg-bridge: stopped"
