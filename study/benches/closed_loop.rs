@@ -53,6 +53,20 @@ fn study(c: &mut Criterion) {
     group.bench_function("paper_39_runs_parallel", |b| {
         b.iter(|| black_box(run_study(&scenario, false).unwrap().claims.len()))
     });
+    // The whole `quadleg study` process with its default outputs (39 CSVs, 14
+    // figures, summary and report), beside the in-memory study above.
+    let out = std::env::temp_dir().join(format!("quadleg-bench-study-{}", std::process::id()));
+    group.bench_function("study_command_whole_process", |b| {
+        b.iter(|| {
+            let status = std::process::Command::new(env!("CARGO_BIN_EXE_quadleg"))
+                .args(["study", "--quiet", "--out"])
+                .arg(out.join("results"))
+                .status()
+                .unwrap();
+            assert!(status.success());
+        })
+    });
+    let _ = std::fs::remove_dir_all(&out);
     group.finish();
 }
 

@@ -326,3 +326,40 @@ fn partial_scenarios_keep_every_default() {
         assert!(e.contains("unknown field"), "{bad}: {e}");
     }
 }
+
+/// The CSV series read back give the run's samples bit for bit: shortest
+/// round-trip digits lose nothing, and the last row has no torque.
+#[test]
+fn csv_series_round_trip_exactly() {
+    let scenario = Scenario::from_toml(SMALL, "small").unwrap();
+    let study = run_study(&scenario, false).unwrap();
+    let dir = temp_dir("csv-round-trip");
+    let out = dir.join("results");
+    output::write(&study, &out).unwrap();
+    for run in &study.runs {
+        let text = fs::read_to_string(out.join(&run.record.csv)).unwrap();
+        let rows: Vec<&str> = text.lines().skip(1).collect();
+        assert_eq!(rows.len(), run.samples.len());
+        for (k, (row, s)) in rows.iter().zip(&run.samples).enumerate() {
+            let cells: Vec<&str> = row.split(',').collect();
+            assert_eq!(cells.len(), 25, "row {k}");
+            let mut want = vec![s.t];
+            for v in [s.q, s.qd, s.p, s.p_d, s.e, s.tau, s.kp, s.kd] {
+                want.extend([v.x, v.y, v.z]);
+            }
+            let last = k + 1 == run.samples.len();
+            for (i, (cell, w)) in cells.iter().zip(&want).enumerate() {
+                if last && i >= 16 {
+                    assert_eq!(*cell, "", "no torque at t_f");
+                } else {
+                    assert_eq!(
+                        cell.parse::<f64>().unwrap().to_bits(),
+                        w.to_bits(),
+                        "row {k} col {i}"
+                    );
+                }
+            }
+        }
+    }
+    fs::remove_dir_all(&dir).unwrap();
+}

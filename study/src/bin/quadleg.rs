@@ -58,12 +58,14 @@ fn run(cli: Cli) -> Result<(), quadleg_study::Error> {
                 None => Scenario::paper(),
             };
             let start = Instant::now();
-            let result = study::run_study(&scenario, !quiet)?;
+            // Each run's CSV is written as soon as the run ends, while others compute.
+            let staging = study::output::Staging::create(&out)?;
+            let result = study::run_study_with(&scenario, !quiet, |run| staging.run(run))?;
             let ran = start.elapsed();
-            study::output::write(&result, &out)?;
+            staging.finish(&result)?;
             if !quiet {
                 eprintln!(
-                    "quadleg: {} runs in {:.3} s, written in {:.3} s to {}",
+                    "quadleg: {} runs (and their series) in {:.3} s, the rest written in {:.3} s to {}",
                     result.runs.len(),
                     ran.as_secs_f64(),
                     (start.elapsed() - ran).as_secs_f64(),

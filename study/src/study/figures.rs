@@ -224,16 +224,23 @@ fn draw_figure<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, figure: &Figure
 }
 
 impl Figure {
-    /// Writes `<dir>/<stem>.svg` and `<dir>/<stem>.png`.
+    /// Writes `<dir>/<stem>.svg` and `<dir>/<stem>.png`, the two in parallel.
     pub fn save(&self, dir: &FsPath) -> DrawResult {
         register_font();
         let size = (560 * self.cols as u32, 400 * self.rows as u32);
         let svg = dir.join(format!("{}.svg", self.stem));
         let png = dir.join(format!("{}.png", self.stem));
-        draw_figure(SVGBackend::new(&svg, size).into_drawing_area(), self)
-            .map_err(|e| format!("{}: {e}", svg.display()))?;
-        draw_figure(BitMapBackend::new(&png, size).into_drawing_area(), self)
-            .map_err(|e| format!("{}: {e}", png.display()))
+        let (a, b) = rayon::join(
+            || {
+                draw_figure(SVGBackend::new(&svg, size).into_drawing_area(), self)
+                    .map_err(|e| format!("{}: {e}", svg.display()))
+            },
+            || {
+                draw_figure(BitMapBackend::new(&png, size).into_drawing_area(), self)
+                    .map_err(|e| format!("{}: {e}", png.display()))
+            },
+        );
+        a.and(b)
     }
 }
 

@@ -8,6 +8,7 @@ use std::fs;
 use std::io::{BufWriter, Write};
 use std::path::{Path as FsPath, PathBuf};
 
+use rayon::prelude::*;
 use serde_json::json;
 
 use super::claims::Claim;
@@ -24,64 +25,106 @@ fn io(what: &FsPath) -> impl Fn(std::io::Error) -> Error + '_ {
 ///
 /// Refuses to replace a non-empty directory that is not a study's output.
 pub fn write(study: &Study, out: &FsPath) -> Result<(), Error> {
-    if out.is_dir()
-        && fs::read_dir(out).map_err(io(out))?.next().is_some()
-        && !out.join("summary.json").is_file()
-    {
-        return Err(Error::Config(format!(
-            "{} exists and does not hold a previous study (no summary.json); choose another --out",
-            out.display()
-        )));
-    }
-    let parent = out
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(FsPath::new("."));
-    fs::create_dir_all(parent).map_err(io(parent))?;
-    let name = out
-        .file_name()
-        .map_or("results".into(), |n| n.to_string_lossy().into_owned());
-    let staging = parent.join(format!(".{name}.partial-{}", std::process::id()));
-    let result =
-        write_all(study, &staging).and_then(|()| swap_into_place(&staging, out, parent, &name));
-    if result.is_err() {
-        let _ = fs::remove_dir_all(&staging);
-    }
-    result
+    let staging = Staging::create(out)?;
+    study.runs.par_iter().try_for_each(|run| staging.run(run))?;
+    staging.finish(study)
 }
 
-fn swap_into_place(
-    staging: &FsPath,
-    out: &FsPath,
-    parent: &FsPath,
-    name: &str,
-) -> Result<(), Error> {
-    let old = parent.join(format!(".{name}.old-{}", std::process::id()));
-    if out.exists() {
-        fs::rename(out, &old).map_err(io(out))?;
-    }
-    fs::rename(staging, out).map_err(io(out))?;
-    if old.exists() {
-        fs::remove_dir_all(&old).map_err(io(&old))?;
-    }
-    Ok(())
+/// A study's output being written: files go into a hidden directory beside `out`,
+/// which replaces `out` only once every file is written. Dropped unfinished, it
+/// removes itself, so a failure leaves no partial output.
+///
+/// Runs can be written as they finish ([`Staging::run`], from any thread), so the
+/// study command writes its CSVs while other runs are still computing.
+pub struct Staging {
+    dir: PathBuf,
+    out: PathBuf,
+    parent: PathBuf,
+    name: String,
 }
 
-fn write_all(study: &Study, dir: &FsPath) -> Result<(), Error> {
-    let runs_dir = dir.join("runs");
-    let fig_dir = dir.join("figures");
-    for d in [dir, &runs_dir, &fig_dir] {
-        fs::create_dir_all(d).map_err(io(d))?;
+impl Staging {
+    /// Checks `out` and creates the staging directory beside it.
+    pub fn create(out: &FsPath) -> Result<Self, Error> {
+        if out.is_dir()
+            && fs::read_dir(out).map_err(io(out))?.next().is_some()
+            && !out.join("summary.json").is_file()
+        {
+            return Err(Error::Config(format!(
+                "{} exists and does not hold a previous study (no summary.json); choose another --out",
+                out.display()
+            )));
+        }
+        let parent = out
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(FsPath::new("."))
+            .to_path_buf();
+        fs::create_dir_all(&parent).map_err(io(&parent))?;
+        let name = out
+            .file_name()
+            .map_or("results".into(), |n| n.to_string_lossy().into_owned());
+        let staging = Self {
+            dir: parent.join(format!(".{name}.partial-{}", std::process::id())),
+            out: out.to_path_buf(),
+            parent,
+            name,
+        };
+        for d in [
+            staging.dir.clone(),
+            staging.dir.join("runs"),
+            staging.dir.join("figures"),
+        ] {
+            fs::create_dir_all(&d).map_err(io(&d))?;
+        }
+        Ok(staging)
     }
-    for run in &study.runs {
-        write_csv(run, &dir.join(&run.record.csv))?;
+
+    /// Writes one run's CSV series.
+    pub fn run(&self, run: &Run) -> Result<(), Error> {
+        write_csv(run, &self.dir.join(&run.record.csv))
     }
-    let figures = figures::all(study);
-    for figure in &figures {
-        figure
-            .save(&fig_dir)
-            .map_err(|e| Error::Config(format!("cannot draw a figure: {e}")))?;
+
+    /// Writes the figures, `summary.json` and `report.md`, then moves the whole
+    /// output into place.
+    pub fn finish(self, study: &Study) -> Result<(), Error> {
+        let fig_dir = self.dir.join("figures");
+        // Each figure's SVG and PNG, and the summary with the report, are tasks of
+        // their own: two cores draw in about half the time.
+        let (figures, texts) = rayon::join(
+            || {
+                figures::all(study).par_iter().try_for_each(|figure| {
+                    figure
+                        .save(&fig_dir)
+                        .map_err(|e| Error::Config(format!("cannot draw a figure: {e}")))
+                })
+            },
+            || write_texts(study, &self.dir),
+        );
+        figures.and(texts)?;
+        let old = self
+            .parent
+            .join(format!(".{}.old-{}", self.name, std::process::id()));
+        if self.out.exists() {
+            fs::rename(&self.out, &old).map_err(io(&self.out))?;
+        }
+        fs::rename(&self.dir, &self.out).map_err(io(&self.out))?;
+        if old.exists() {
+            fs::remove_dir_all(&old).map_err(io(&old))?;
+        }
+        Ok(())
     }
+}
+
+impl Drop for Staging {
+    fn drop(&mut self) {
+        // After `finish` the directory has moved to `out` and this finds nothing.
+        let _ = fs::remove_dir_all(&self.dir);
+    }
+}
+
+/// `summary.json` and `report.md`.
+fn write_texts(study: &Study, dir: &FsPath) -> Result<(), Error> {
     let summary = json!({
         "generator": concat!("quadleg ", env!("CARGO_PKG_VERSION")),
         "units": "SI (m, kg, s, rad, N·m, J); mass_uncertainty as a fraction; deviation_mm in mm",
@@ -100,27 +143,40 @@ fn write_all(study: &Study, dir: &FsPath) -> Result<(), Error> {
 pub const CSV_HEADER: &str = "t,q1,q2,q3,qd1,qd2,qd3,px,py,pz,pdx,pdy,pdz,ex,ey,ez,\
 tau1,tau2,tau3,kp_x,kp_y,kp_z,kd_x,kd_y,kd_z";
 
+/// One run's series. Numbers are written by `ryu` (shortest round-trip digits,
+/// no allocation): `std`'s formatting was a third of the study command's time.
 fn write_csv(run: &Run, path: &FsPath) -> Result<(), Error> {
     let file = fs::File::create(path).map_err(io(path))?;
-    let mut w = BufWriter::new(file);
+    let mut w = BufWriter::with_capacity(1 << 16, file);
     let last = run.samples.len().saturating_sub(1);
-    let mut line = String::with_capacity(512);
+    let mut digits = ryu::Buffer::new();
+    let mut line = Vec::with_capacity(512);
+    let mut put = |line: &mut Vec<u8>, x: f64| {
+        line.push(b',');
+        line.extend_from_slice(digits.format(x).as_bytes());
+    };
     writeln!(w, "{CSV_HEADER}").map_err(io(path))?;
     for (i, s) in run.samples.iter().enumerate() {
         line.clear();
-        let _ = write!(line, "{}", s.t);
+        put(&mut line, s.t);
         for v in [s.q, s.qd, s.p, s.p_d, s.e] {
-            let _ = write!(line, ",{},{},{}", v.x, v.y, v.z);
+            put(&mut line, v.x);
+            put(&mut line, v.y);
+            put(&mut line, v.z);
         }
         if i == last {
             // No torque is computed at t_f: the run ends there.
-            line.push_str(",,,,,,,,,");
+            line.extend_from_slice(b",,,,,,,,,");
         } else {
             for v in [s.tau, s.kp, s.kd] {
-                let _ = write!(line, ",{},{},{}", v.x, v.y, v.z);
+                put(&mut line, v.x);
+                put(&mut line, v.y);
+                put(&mut line, v.z);
             }
         }
-        writeln!(w, "{line}").map_err(io(path))?;
+        line.push(b'\n');
+        // The line starts with the separator `put` wrote before t.
+        w.write_all(&line[1..]).map_err(io(path))?;
     }
     w.flush().map_err(io(path))
 }

@@ -54,6 +54,16 @@ pub fn run_case(
 
 /// Runs every (case, controller) pair of `scenario`; `progress` draws a bar on stderr.
 pub fn run_study(scenario: &Scenario, progress: bool) -> Result<Study, Error> {
+    run_study_with(scenario, progress, |_| Ok(()))
+}
+
+/// [`run_study`], handing each run to `done` on its worker thread as soon as it
+/// finishes (the study command writes its CSV there, beside the runs still going).
+pub fn run_study_with(
+    scenario: &Scenario,
+    progress: bool,
+    done: impl Fn(&Run) -> Result<(), Error> + Sync,
+) -> Result<Study, Error> {
     let kinds = scenario.controller_kinds()?;
     let jobs: Vec<(Case, ControllerKind)> = scenario
         .cases()
@@ -80,7 +90,9 @@ pub fn run_study(scenario: &Scenario, progress: bool) -> Result<Study, Error> {
                 ))
             });
             bar.inc(1);
-            run
+            let run = run?;
+            done(&run)?;
+            Ok::<_, Error>(run)
         })
         .collect::<Result<_, _>>()?;
     bar.finish_and_clear();
