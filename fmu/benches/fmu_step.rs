@@ -5,12 +5,12 @@ use std::time::{Duration, Instant};
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use quadleg::model::LegController;
-use quadleg::model::host::Instance;
 use quadleg::{ClosedLoop, Config, ControllerKind};
 use quadleg_fmi::ffi::ValueReference;
 use quadleg_fmi::{Causality, Log, Model, Value};
 use quadleg_plant::ipc::names::LegName;
-use quadleg_plant::ipc::process::{PlantProcess, sibling_binary};
+use quadleg_testkit::host::Instance;
+use quadleg_testkit::process::{PlantProcess, sibling_binary, unique_leg};
 
 /// Steps one run at a time: at most this many ticks before a fresh instance.
 const RUN: u64 = 2900;
@@ -32,8 +32,8 @@ fn instance() -> Instance {
 /// Whole 3-s runs through the C ABI, embedded and against a `quadleg-plant` process:
 /// 3 s divided by these times is the real-time factor.
 fn full_runs(c: &mut Criterion) {
-    let leg = LegName::new(&format!("bench{}", std::process::id())).unwrap();
-    let _plant = PlantProcess::start(&sibling_binary("quadleg-plant"), &[&leg])
+    let leg = LegName::new(&unique_leg("bench")).unwrap();
+    let _plant = PlantProcess::start(&sibling_binary("quadleg-plant"), &[leg.as_str()])
         .unwrap_or_else(|e| panic!("{e} (build it with cargo build --release -p quadleg-plant)"));
     let mut g = c.benchmark_group("full_run_3s_through_fmi_atj");
     g.sample_size(20);

@@ -4,9 +4,9 @@
 use std::ffi::{CStr, c_char};
 
 use quadleg::model::LegController;
-use quadleg::model::host::{Instance, vr};
 use quadleg::{ClosedLoop, Config, ControllerKind};
 use quadleg_fmi::Model;
+use quadleg_testkit::host::{Instance, vr};
 
 unsafe extern "C" {
     fn fmi2GetTypesPlatform() -> *const c_char;

@@ -8,52 +8,24 @@
 //! replays it.
 
 use std::ffi::{CStr, CString, c_char, c_void};
-use std::io::Read;
-use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 use quadleg::model::LegController;
 use quadleg_fmi::Model;
 use quadleg_fmi::ffi::{CallbackFunctions, Component, FmiString, FmuState, Status, ValueReference};
 
-use quadleg::model::host::abi::*;
+use quadleg_testkit::host::abi::*;
 
 /// Runs one case of this binary in a child process: its exit status and stderr,
 /// or `None` when it outlived `limit` and was killed.
 fn in_child(case: &str, limit: Duration) -> Option<(std::process::ExitStatus, String)> {
-    let mut child = Command::new(std::env::current_exe().unwrap())
-        .args(["--exact", "child", "--nocapture", "--test-threads=1"])
-        .env(CHILD, case)
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut stderr = child.stderr.take().unwrap();
-    let reader = std::thread::spawn(move || {
-        let mut s = String::new();
-        let _ = stderr.read_to_string(&mut s);
-        s
-    });
-    let start = Instant::now();
-    loop {
-        if let Some(status) = child.try_wait().unwrap() {
-            return Some((status, reader.join().unwrap()));
-        }
-        if start.elapsed() > limit {
-            let _ = child.kill();
-            let _ = child.wait();
-            return None;
-        }
-        std::thread::sleep(Duration::from_millis(2));
-    }
+    quadleg_testkit::child::in_child("child", case, limit)
 }
-
-const CHILD: &str = "QUADLEG_HOSTILE_CHILD";
 
 /// The child's side: does nothing in the parent's run.
 #[test]
 fn child() {
-    let Ok(case) = std::env::var(CHILD) else {
+    let Some(case) = quadleg_testkit::child::case() else {
         return;
     };
     match case.split_once(':') {
@@ -65,7 +37,7 @@ fn child() {
 }
 
 fn callbacks() -> &'static CallbackFunctions {
-    Box::leak(Box::new(quadleg::model::host::stderr_callbacks()))
+    Box::leak(Box::new(quadleg_testkit::host::stderr_callbacks()))
 }
 
 fn guid() -> CString {
@@ -73,7 +45,7 @@ fn guid() -> CString {
 }
 
 fn vr(name: &str) -> ValueReference {
-    quadleg::model::host::vr(name)
+    quadleg_testkit::host::vr(name)
 }
 
 /// An instance in step mode, at t = 0.
@@ -639,7 +611,7 @@ fn random_call_sequences_never_crash_or_hang() {
         .iter()
         .filter_map(|(seed, r)| r.as_ref().err().map(|what| (seed, what)))
         .map(|(seed, what)| {
-            format!("seed {seed}: {what}\n  replay: {CHILD}=seq:{seed} cargo test --release -p quadleg-fmu --test hostile_host -- --exact child --nocapture")
+            format!("seed {seed}: {what}\n  replay: {}=seq:{seed} cargo test --release -p quadleg-fmu --test hostile_host -- --exact child --nocapture", quadleg_testkit::child::CASE)
         })
         .collect();
     assert!(

@@ -9,10 +9,10 @@ use iceoryx2::prelude::*;
 use quadleg_plant::ipc::client::{PlantLink, WaitPolicy};
 use quadleg_plant::ipc::names::{LegName, Services};
 use quadleg_plant::ipc::node::{Role, config};
-use quadleg_plant::ipc::process::PlantProcess;
 use quadleg_plant::ipc::server::{LegState, params_of};
 use quadleg_plant::ipc::{PROTOCOL_VERSION, PlantRequest, kind, status};
 use quadleg_plant::{Leg, Plant, PlantConfig, Vec3};
+use quadleg_testkit::process::{PlantProcess, unique_leg};
 
 fn request(kind: u32) -> PlantRequest {
     PlantRequest {
@@ -168,7 +168,7 @@ fn leg_names_and_service_names() {
 
 #[test]
 fn connecting_to_a_leg_nobody_serves_fails_at_once() {
-    let leg = LegName::new(&format!("nobody{}", std::process::id())).unwrap();
+    let leg = LegName::new(&unique_leg("nobody")).unwrap();
     let started = std::time::Instant::now();
     let Err(e) = PlantLink::connect(&leg, WaitPolicy::default()) else {
         panic!("connected to nothing")
@@ -182,9 +182,12 @@ fn connecting_to_a_leg_nobody_serves_fails_at_once() {
 
 #[test]
 fn the_plant_process_serves_and_cleans_up_on_sigterm() {
-    let leg = LegName::new(&format!("life{}", std::process::id())).unwrap();
-    let mut plant =
-        PlantProcess::start(Path::new(env!("CARGO_BIN_EXE_quadleg-plant")), &[&leg]).unwrap();
+    let leg = LegName::new(&unique_leg("life")).unwrap();
+    let mut plant = PlantProcess::start(
+        Path::new(env!("CARGO_BIN_EXE_quadleg-plant")),
+        &[leg.as_str()],
+    )
+    .unwrap();
 
     let mut link = PlantLink::connect(&leg, WaitPolicy::default()).unwrap();
     link.configure(params_of(&Leg::default(), &PlantConfig::default()))

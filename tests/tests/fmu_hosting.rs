@@ -3,9 +3,9 @@
 //! because it changes the process's working directory.
 
 use iceoryx2::prelude::{FilePath, SemanticString};
-use quadleg::model::host::Instance;
 use quadleg_plant::ipc::names::LegName;
-use quadleg_plant::ipc::process::{PlantProcess, sibling_binary};
+use quadleg_testkit::host::Instance;
+use quadleg_testkit::process::{PlantProcess, sibling_binary, unique_leg};
 
 fn handler(signal: i32) -> libc::sighandler_t {
     // SAFETY: sigaction is plain old data; all zeros is a valid value.
@@ -20,8 +20,8 @@ fn handler(signal: i32) -> libc::sighandler_t {
 
 #[test]
 fn the_fmu_leaves_signals_and_the_working_directory_alone() {
-    let leg = LegName::new(&format!("host{}", std::process::id())).unwrap();
-    let mut plant = PlantProcess::start(&sibling_binary("quadleg-plant"), &[&leg]).unwrap();
+    let leg = LegName::new(&unique_leg("host")).unwrap();
+    let mut plant = PlantProcess::start(&sibling_binary("quadleg-plant"), &[leg.as_str()]).unwrap();
 
     // A config file that, if read, would move every service under another prefix,
     // so the FMU would not find the plant.

@@ -15,11 +15,11 @@ use std::cell::Cell;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use quadleg::model::LegController;
-use quadleg::model::host::{Instance, vr};
 use quadleg_fmi::{Causality, Model, Value};
 use quadleg_plant::ipc::names::LegName;
 use quadleg_plant::ipc::node::{Role, node, service_name};
-use quadleg_plant::ipc::process::{PlantProcess, sibling_binary};
+use quadleg_testkit::host::{Instance, vr};
+use quadleg_testkit::process::{PlantProcess, sibling_binary, unique_leg};
 
 struct Counting;
 
@@ -140,8 +140,8 @@ fn no_mode_allocates_per_tick() {
     let per_500_sends = bare_iceoryx2_sends(&tag);
     eprintln!("a bare iceoryx2 publisher: {per_500_sends} allocations in 500 sends");
 
-    let leg = LegName::new(&format!("alloc{}", std::process::id())).unwrap();
-    let _plant = PlantProcess::start(&sibling_binary("quadleg-plant"), &[&leg]).unwrap();
+    let leg = LegName::new(&unique_leg("alloc")).unwrap();
+    let _plant = PlantProcess::start(&sibling_binary("quadleg-plant"), &[leg.as_str()]).unwrap();
     // (plant mode, telemetry, iceoryx2 samples sent per tick)
     for (mode, telemetry, sends) in [
         (1, false, 0),

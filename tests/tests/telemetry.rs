@@ -1,26 +1,20 @@
 //! Telemetry from the FMU over iceoryx2, read by a subscriber in this process, with
 //! the plant in its own `quadleg-plant` process.
 
-use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use iceoryx2::prelude::*;
-use quadleg::model::host::{Instance, vr};
 use quadleg_plant::ipc::Telemetry;
 use quadleg_plant::ipc::names::LegName;
 use quadleg_plant::ipc::node::{Role, node};
-use quadleg_plant::ipc::process::{PlantProcess, sibling_binary};
 use quadleg_plant::ipc::telemetry::open_service;
+use quadleg_testkit::host::{Instance, vr};
+use quadleg_testkit::process::{PlantProcess, sibling_binary};
 
 fn unique_leg(tag: &str) -> LegName {
-    static N: AtomicU32 = AtomicU32::new(0);
-    LegName::new(&format!(
-        "{tag}{}x{}",
-        std::process::id(),
-        N.fetch_add(1, Ordering::Relaxed)
-    ))
-    .unwrap()
+    LegName::new(&quadleg_testkit::process::unique_leg(tag)).unwrap()
 }
 
 const OUTPUTS: [&str; 10] = [
@@ -89,7 +83,7 @@ fn as_row(t: &Telemetry) -> [f64; 10] {
 #[test]
 fn every_tick_arrives_in_order_with_the_fmus_values() {
     let leg = unique_leg("tel");
-    let _plant = PlantProcess::start(&sibling_binary("quadleg-plant"), &[&leg]).unwrap();
+    let _plant = PlantProcess::start(&sibling_binary("quadleg-plant"), &[leg.as_str()]).unwrap();
     let (done, ready) = (
         Arc::new(AtomicBool::new(false)),
         Arc::new(AtomicBool::new(false)),

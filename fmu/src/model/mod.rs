@@ -5,7 +5,6 @@
 //! the FMU reproduces the study's numbers bit for bit.
 
 pub mod docs;
-pub mod host;
 pub mod links;
 pub mod variables;
 

@@ -11,7 +11,6 @@ pub mod client;
 pub mod layout;
 pub mod names;
 pub mod node;
-pub mod process;
 pub mod server;
 pub mod telemetry;
 

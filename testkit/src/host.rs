@@ -4,7 +4,7 @@
 
 use std::ffi::{CStr, CString, c_void};
 
-use super::LegController;
+use quadleg::model::LegController;
 use quadleg_fmi::Model;
 use quadleg_fmi::ffi::{
     CallbackFunctions, Component, ComponentEnvironment, FmiString, Status, ValueReference,
