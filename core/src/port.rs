@@ -5,6 +5,7 @@
 //! measured from outside live here; the FMU adds a plant in another process over
 //! iceoryx2, and a real-time runner adds one that keeps its own clock.
 
+use quadleg_fmi::Enumeration;
 use quadleg_plant::{Plant, State, Vec3};
 use serde::{Deserialize, Serialize};
 
@@ -68,5 +69,42 @@ impl PlantPort for Measured {
     #[inline]
     fn advance(&mut self, _tau: &Vec3, _period: f64) -> Result<Advanced, Error> {
         Ok(Advanced::Awaiting)
+    }
+}
+
+/// Where the leg's plant runs: the FMU's `plant` enumeration, which picks the
+/// port. Hosts such as the real-time runner set it by this one definition.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum PlantMode {
+    Embedded = 1,
+    External = 2,
+    /// In a `quadleg-plant` process (or a hardware driver), over iceoryx2.
+    Shm = 3,
+}
+
+impl Enumeration for PlantMode {
+    const TYPE_NAME: &'static str = "PlantMode";
+    const DESCRIPTION: &'static str = "Where the leg's plant runs";
+    fn all() -> &'static [Self] {
+        &[Self::Embedded, Self::External, Self::Shm]
+    }
+    fn code(self) -> i32 {
+        self as i32
+    }
+    fn item_name(self) -> &'static str {
+        match self {
+            Self::Embedded => "embedded",
+            Self::External => "external",
+            Self::Shm => "shm",
+        }
+    }
+    fn item_description(self) -> &'static str {
+        match self {
+            Self::Embedded => "inside the FMU: the paper's closed loop, no inputs needed",
+            Self::External => "outside: the FMU is a pure controller from q_meas, qd_meas to tau",
+            Self::Shm => {
+                "in a quadleg-plant process or a hardware driver, in lock-step over iceoryx2 shared memory"
+            }
+        }
     }
 }

@@ -72,6 +72,14 @@ pub trait Enumeration: Copy + PartialEq + Send + Sync + 'static {
     fn from_code(code: i32) -> Option<Self> {
         Self::all().iter().copied().find(|i| i.code() == code)
     }
+
+    /// The item of this name, as the description spells it (case-insensitive).
+    fn from_item_name(name: &str) -> Option<Self> {
+        Self::all()
+            .iter()
+            .copied()
+            .find(|i| i.item_name().eq_ignore_ascii_case(name))
+    }
 }
 
 /// An enumeration type as the description declares it.

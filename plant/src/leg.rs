@@ -141,3 +141,18 @@ impl Leg {
         self.links[2].length
     }
 }
+
+/// Where the study's foot path starts, p_start (MODEL.md §3), in m, in {0}.
+pub const NOMINAL_START: [f64; 3] = [-0.65, 0.12, -0.10];
+
+/// The study's nominal initial foot deviation Δ from p_start (MODEL.md §5), in m.
+pub const NOMINAL_DEVIATION: [f64; 3] = [0.020, 0.004, -0.012];
+
+/// q(0) = IK(p_start + Δ) with the nominal values: where the study's runs start,
+/// and so where a real-time plant process puts its leg unless told otherwise.
+pub fn nominal_initial_joints(leg: &Leg) -> Result<Vec3, Error> {
+    crate::kinematics::ik(
+        leg,
+        &(Vec3::from(NOMINAL_START) + Vec3::from(NOMINAL_DEVIATION)),
+    )
+}

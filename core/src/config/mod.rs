@@ -31,7 +31,7 @@ impl Default for Config {
     fn default() -> Self {
         Self {
             control_period: 1e-3,
-            initial_deviation: Vec3::new(0.020, 0.004, -0.012),
+            initial_deviation: Vec3::from(quadleg_plant::leg::NOMINAL_DEVIATION),
             leg: Leg::default(),
             plant: PlantConfig::default(),
             path: PathConfig::default(),
@@ -67,7 +67,7 @@ pub struct PathConfig {
 impl Default for PathConfig {
     fn default() -> Self {
         Self {
-            start: Vec3::new(-0.65, 0.12, -0.10),
+            start: Vec3::from(quadleg_plant::leg::NOMINAL_START),
             lift_direction: Vec3::x(),
             step_direction: Vec3::z(),
             step_length: 0.20,

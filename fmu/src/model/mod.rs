@@ -12,7 +12,7 @@ use quadleg_plant::kinematics::fk;
 use quadleg_plant::{Plant, State, Vec3};
 use serde::{Deserialize, Serialize};
 
-use quadleg_fmi::{Enumeration, Log, Model, ModelInfo, Number, Result as ModelResult};
+use quadleg_fmi::{Log, Model, ModelInfo, Number, Result as ModelResult};
 
 use crate::config::Config;
 use crate::control::ControllerKind;
@@ -21,41 +21,7 @@ use crate::port::{Advanced, Measured, PlantPort};
 use crate::sim::{ClosedLoop, Sample, initial_joints};
 use links::{Links, Remote, ShmSettings};
 
-/// Where the leg's plant runs (the `plant` enumeration).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum PlantMode {
-    Embedded = 1,
-    External = 2,
-    /// In a `quadleg-plant` process (or a hardware driver), over iceoryx2.
-    Shm = 3,
-}
-
-impl Enumeration for PlantMode {
-    const TYPE_NAME: &'static str = "PlantMode";
-    const DESCRIPTION: &'static str = "Where the leg's plant runs";
-    fn all() -> &'static [Self] {
-        &[Self::Embedded, Self::External, Self::Shm]
-    }
-    fn code(self) -> i32 {
-        self as i32
-    }
-    fn item_name(self) -> &'static str {
-        match self {
-            Self::Embedded => "embedded",
-            Self::External => "external",
-            Self::Shm => "shm",
-        }
-    }
-    fn item_description(self) -> &'static str {
-        match self {
-            Self::Embedded => "inside the FMU: the paper's closed loop, no inputs needed",
-            Self::External => "outside: the FMU is a pure controller from q_meas, qd_meas to tau",
-            Self::Shm => {
-                "in a quadleg-plant process or a hardware driver, in lock-step over iceoryx2 shared memory"
-            }
-        }
-    }
-}
+pub use quadleg_core::port::PlantMode;
 
 /// What the outputs show at the current communication point.
 #[derive(Clone, Copy, Debug)]

@@ -8,18 +8,28 @@
 //! whenever a layout changes.
 
 pub mod client;
+pub mod joint_command;
+pub mod joint_state;
 pub mod layout;
 pub mod names;
 pub mod node;
+pub mod realtime;
+pub mod rt;
 pub mod server;
 pub mod telemetry;
 
 use iceoryx2::prelude::ZeroCopySend;
 
+pub use joint_command::{JointCommand, command_flags};
+pub use joint_state::{JointState, state_status};
 pub use names::{LegName, Services};
 
-/// The protocol version every message carries in its `version` field.
+/// The protocol version every lock-step message carries in its `version` field.
 pub const PROTOCOL_VERSION: u32 = 1;
+
+/// The version of the real-time messages ([`JointState`], [`JointCommand`]): a
+/// plant that keeps its own time. Version 1's lock-step stays as it is.
+pub const REALTIME_VERSION: u32 = 2;
 
 /// What a [`PlantRequest`] asks for (its `kind` field).
 pub mod kind {

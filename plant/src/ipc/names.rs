@@ -65,6 +65,12 @@ pub struct Services {
     pub controller_wake: String,
     /// Publish-subscribe, [`super::Telemetry`]: controller → bridge and tools.
     pub telemetry: String,
+    /// Protocol 2, publish-subscribe, [`super::JointState`]: real-time plant → controller.
+    pub rt_state: String,
+    /// Protocol 2, publish-subscribe, [`super::JointCommand`]: controller → real-time plant.
+    pub rt_command: String,
+    /// Protocol 2, event: the plant notifies it once each period's state is published.
+    pub rt_wake: String,
 }
 
 impl Services {
@@ -76,6 +82,9 @@ impl Services {
             plant_wake: format!("{base}/plant/wake"),
             controller_wake: format!("{base}/controller/wake"),
             telemetry: format!("{base}/telemetry"),
+            rt_state: format!("{base}/rt/state"),
+            rt_command: format!("{base}/rt/command"),
+            rt_wake: format!("{base}/rt/wake"),
         }
     }
 
