@@ -1,0 +1,406 @@
+//! Loading a co-simulation FMU: the archive unpacked into a private directory,
+//! `modelDescription.xml` read with `fmi-schema`, the binary opened with
+//! `libloading`, and every function the runner calls resolved once, typed with the
+//! generic layer's FMI C types.
+//!
+//! Why not the `fmi` crate: it generates its bindings with bindgen, which needs
+//! libclang at build time, and the README's two commands must set up a fresh
+//! machine without it.
+
+use std::cell::RefCell;
+use std::ffi::{CStr, CString, c_char, c_int, c_void};
+use std::path::{Path, PathBuf};
+
+use fmi_schema::fmi2::{Causality, Fmi2ModelDescription, ScalarVariable, ScalarVariableElement};
+use quadleg_fmi::ffi::{
+    CallbackFunctions, Component, ComponentEnvironment, FmiString, Status, ValueReference,
+    callbacks_with,
+};
+
+type Instantiate = unsafe extern "C" fn(
+    FmiString,
+    c_int,
+    FmiString,
+    FmiString,
+    *const CallbackFunctions,
+    c_int,
+    c_int,
+) -> Component;
+type Free = unsafe extern "C" fn(Component);
+type Setup = unsafe extern "C" fn(Component, c_int, f64, f64, c_int, f64) -> c_int;
+type Plain = unsafe extern "C" fn(Component) -> c_int;
+type GetReal = unsafe extern "C" fn(Component, *const ValueReference, usize, *mut f64) -> c_int;
+type SetReal = unsafe extern "C" fn(Component, *const ValueReference, usize, *const f64) -> c_int;
+type SetInt = unsafe extern "C" fn(Component, *const ValueReference, usize, *const c_int) -> c_int;
+type SetString =
+    unsafe extern "C" fn(Component, *const ValueReference, usize, *const FmiString) -> c_int;
+type DoStep = unsafe extern "C" fn(Component, f64, f64, c_int) -> c_int;
+
+/// The FMI functions the runner calls, resolved from the FMU's binary.
+struct Functions {
+    instantiate: Instantiate,
+    free: Free,
+    setup: Setup,
+    enter_init: Plain,
+    exit_init: Plain,
+    terminate: Plain,
+    get_real: GetReal,
+    set_real: SetReal,
+    set_integer: SetInt,
+    set_boolean: SetInt,
+    set_string: SetString,
+    do_step: DoStep,
+}
+
+/// A variable's base type, as far as setting it goes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    Real,
+    Integer,
+    Boolean,
+    String,
+    Enumeration,
+}
+
+/// One model variable, from the description.
+#[derive(Clone, Debug)]
+pub struct Variable {
+    pub name: String,
+    pub vr: ValueReference,
+    pub kind: Kind,
+    pub causality: Causality,
+}
+
+/// A loaded FMU: its description and its binary. Instances borrow it.
+pub struct Fmu {
+    pub guid: String,
+    pub variables: Vec<Variable>,
+    resources: CString,
+    functions: Functions,
+    /// Kept loaded while the functions above are in use.
+    _library: libloading::Library,
+    dir: PathBuf,
+}
+
+fn kind(v: &ScalarVariable) -> Kind {
+    match v.elem {
+        ScalarVariableElement::Real(_) => Kind::Real,
+        ScalarVariableElement::Integer(_) => Kind::Integer,
+        ScalarVariableElement::Boolean(_) => Kind::Boolean,
+        ScalarVariableElement::String => Kind::String,
+        ScalarVariableElement::Enumeration => Kind::Enumeration,
+    }
+}
+
+/// Unpacks `archive` into `dir`, refusing entries that would land outside it.
+fn unpack(archive: &Path, dir: &Path) -> Result<(), String> {
+    let file = std::fs::File::open(archive)
+        .map_err(|e| format!("cannot open the FMU {}: {e}", archive.display()))?;
+    let mut zip = zip::ZipArchive::new(file)
+        .map_err(|e| format!("{} is not an FMU (zip) archive: {e}", archive.display()))?;
+    for i in 0..zip.len() {
+        let mut entry = zip.by_index(i).map_err(|e| e.to_string())?;
+        let Some(rel) = entry.enclosed_name() else {
+            return Err(format!(
+                "{}: entry {:?} escapes the archive",
+                archive.display(),
+                entry.name()
+            ));
+        };
+        let path = dir.join(rel);
+        if entry.is_dir() {
+            std::fs::create_dir_all(&path).map_err(|e| e.to_string())?;
+            continue;
+        }
+        if let Some(parent) = path.parent() {
+            std::fs::create_dir_all(parent).map_err(|e| e.to_string())?;
+        }
+        let mut out = std::fs::File::create(&path).map_err(|e| e.to_string())?;
+        std::io::copy(&mut entry, &mut out).map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
+
+impl Fmu {
+    /// Unpacks and loads the co-simulation FMU at `archive`.
+    pub fn load(archive: &Path) -> Result<Self, String> {
+        let dir = std::env::temp_dir().join(format!("quadleg-run-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        match Self::load_into(archive, &dir) {
+            Ok(fmu) => Ok(fmu),
+            Err(e) => {
+                let _ = std::fs::remove_dir_all(&dir);
+                Err(e)
+            }
+        }
+    }
+
+    fn load_into(archive: &Path, dir: &Path) -> Result<Self, String> {
+        unpack(archive, dir)?;
+        let xml = std::fs::read_to_string(dir.join("modelDescription.xml"))
+            .map_err(|e| format!("{}: no modelDescription.xml: {e}", archive.display()))?;
+        let md: Fmi2ModelDescription = fmi_schema::deserialize(&xml)
+            .map_err(|e| format!("{}: modelDescription.xml: {e}", archive.display()))?;
+        let cs = md
+            .co_simulation
+            .as_ref()
+            .ok_or_else(|| format!("{} is not a co-simulation FMU", archive.display()))?;
+        let so = dir
+            .join("binaries/linux64")
+            .join(format!("{}.so", cs.model_identifier));
+        // SAFETY: loading a library runs its initialisers; an FMU is trusted code
+        // the user chose to run, as in every FMI master.
+        let library = unsafe { libloading::Library::new(&so) }
+            .map_err(|e| format!("cannot load {}: {e}", so.display()))?;
+        let functions = resolve(&library, &so)?;
+        let variables = md
+            .get_model_variables()
+            .map(|v| Variable {
+                name: v.name.clone(),
+                vr: v.value_reference,
+                kind: kind(v),
+                causality: v.causality.clone(),
+            })
+            .collect();
+        let resources = CString::new(format!("file://{}", dir.join("resources").display()))
+            .map_err(|e| e.to_string())?;
+        Ok(Self {
+            guid: md.guid.clone(),
+            variables,
+            resources,
+            functions,
+            _library: library,
+            dir: dir.to_path_buf(),
+        })
+    }
+
+    pub fn variable(&self, name: &str) -> Result<&Variable, String> {
+        self.variables
+            .iter()
+            .find(|v| v.name == name)
+            .ok_or_else(|| format!("the FMU has no variable `{name}`"))
+    }
+}
+
+impl Drop for Fmu {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}
+
+fn resolve(lib: &libloading::Library, so: &Path) -> Result<Functions, String> {
+    fn get<T: Copy>(lib: &libloading::Library, so: &Path, name: &str) -> Result<T, String> {
+        // SAFETY: each name is an FMI 2.0 function whose C signature is the type it
+        // is read as (FMI 2.0 §2.1, fmi2FunctionTypes.h).
+        unsafe { lib.get::<T>(name.as_bytes()) }
+            .map(|s| *s)
+            .map_err(|e| format!("{} does not export {name}: {e}", so.display()))
+    }
+    Ok(Functions {
+        instantiate: get(lib, so, "fmi2Instantiate")?,
+        free: get(lib, so, "fmi2FreeInstance")?,
+        setup: get(lib, so, "fmi2SetupExperiment")?,
+        enter_init: get(lib, so, "fmi2EnterInitializationMode")?,
+        exit_init: get(lib, so, "fmi2ExitInitializationMode")?,
+        terminate: get(lib, so, "fmi2Terminate")?,
+        get_real: get(lib, so, "fmi2GetReal")?,
+        set_real: get(lib, so, "fmi2SetReal")?,
+        set_integer: get(lib, so, "fmi2SetInteger")?,
+        set_boolean: get(lib, so, "fmi2SetBoolean")?,
+        set_string: get(lib, so, "fmi2SetString")?,
+        do_step: get(lib, so, "fmi2DoStep")?,
+    })
+}
+
+/// The messages an instance logged, for the error that names why a call failed.
+#[derive(Default)]
+struct Messages(RefCell<Vec<String>>);
+
+unsafe extern "C" fn log_message(
+    env: ComponentEnvironment,
+    _name: FmiString,
+    status: Status,
+    category: FmiString,
+    message: FmiString,
+) {
+    let text = |p: FmiString| {
+        if p.is_null() {
+            String::new()
+        } else {
+            // SAFETY: the FMU passes NUL-terminated strings, valid for the call.
+            unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+        }
+    };
+    // SAFETY: `env` is the `Messages` of the instance, which outlives it (see
+    // `Slave::new`); the runner calls each instance from one thread.
+    let messages = unsafe { &*(env as *const Messages) };
+    let mut m = messages.0.borrow_mut();
+    if m.len() < 64 {
+        m.push(format!(
+            "[{status:?}] {}: {}",
+            text(category),
+            text(message)
+        ));
+    }
+}
+
+/// One co-simulation instance, freed on drop.
+pub struct Slave<'a> {
+    fmu: &'a Fmu,
+    c: Component,
+    messages: Box<Messages>,
+    _callbacks: Box<CallbackFunctions>,
+}
+
+impl<'a> Slave<'a> {
+    pub fn new(fmu: &'a Fmu, name: &str) -> Result<Self, String> {
+        let messages = Box::<Messages>::default();
+        let env = &*messages as *const Messages as *mut c_void;
+        let mut callbacks = callbacks_with(log_message, env);
+        // Memory functions, which FMI 2.0 requires of a host.
+        callbacks.allocate_memory = Some(calloc);
+        callbacks.free_memory = Some(free);
+        let callbacks = Box::new(callbacks);
+        let cname = CString::new(name).map_err(|e| e.to_string())?;
+        let guid = CString::new(fmu.guid.as_str()).map_err(|e| e.to_string())?;
+        // SAFETY: valid strings; callbacks and messages are boxed and outlive the
+        // instance (freed in Drop before they are).
+        let c = unsafe {
+            (fmu.functions.instantiate)(
+                cname.as_ptr(),
+                1,
+                guid.as_ptr(),
+                fmu.resources.as_ptr(),
+                &*callbacks,
+                0,
+                0,
+            )
+        };
+        let slave = Self {
+            fmu,
+            c,
+            messages,
+            _callbacks: callbacks,
+        };
+        if c.is_null() {
+            return Err(format!("fmi2Instantiate failed{}", slave.why()));
+        }
+        Ok(slave)
+    }
+
+    /// The instance's last logged messages, for an error.
+    pub fn why(&self) -> String {
+        let m = self.messages.0.borrow();
+        if m.is_empty() {
+            String::new()
+        } else {
+            format!(": {}", m.join("; "))
+        }
+    }
+
+    fn check(&self, status: c_int, what: &str) -> Result<(), String> {
+        // FMI 2.0: 0 OK, 1 Warning; anything else (Discard, Error, Fatal, Pending,
+        // or a value no FMU should return) is a failure.
+        if status == 0 || status == 1 {
+            Ok(())
+        } else {
+            let name = match status {
+                2 => "Discard",
+                3 => "Error",
+                4 => "Fatal",
+                5 => "Pending",
+                _ => "an invalid status",
+            };
+            Err(format!("{what} returned {name}{}", self.why()))
+        }
+    }
+
+    pub fn setup(&self, start: f64) -> Result<(), String> {
+        // SAFETY: a live instance of this FMU.
+        let s = unsafe { (self.fmu.functions.setup)(self.c, 0, 0.0, start, 0, 0.0) };
+        self.check(s, "fmi2SetupExperiment")
+    }
+
+    pub fn enter_init(&self) -> Result<(), String> {
+        // SAFETY: a live instance of this FMU.
+        let s = unsafe { (self.fmu.functions.enter_init)(self.c) };
+        self.check(s, "fmi2EnterInitializationMode")
+    }
+
+    pub fn exit_init(&self) -> Result<(), String> {
+        // SAFETY: a live instance of this FMU.
+        let s = unsafe { (self.fmu.functions.exit_init)(self.c) };
+        self.check(s, "fmi2ExitInitializationMode")
+    }
+
+    pub fn terminate(&self) -> Result<(), String> {
+        // SAFETY: a live instance of this FMU.
+        let s = unsafe { (self.fmu.functions.terminate)(self.c) };
+        self.check(s, "fmi2Terminate")
+    }
+
+    pub fn get_reals(&self, vrs: &[ValueReference], out: &mut [f64]) -> Result<(), String> {
+        assert_eq!(vrs.len(), out.len());
+        // SAFETY: arrays of vrs.len() elements each.
+        let s = unsafe {
+            (self.fmu.functions.get_real)(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
+        };
+        self.check(s, "fmi2GetReal")
+    }
+
+    pub fn set_reals(&self, vrs: &[ValueReference], values: &[f64]) -> Result<(), String> {
+        assert_eq!(vrs.len(), values.len());
+        // SAFETY: arrays of vrs.len() elements each.
+        let s = unsafe {
+            (self.fmu.functions.set_real)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr())
+        };
+        self.check(s, "fmi2SetReal")
+    }
+
+    pub fn set_integer(&self, vr: ValueReference, value: i32) -> Result<(), String> {
+        // SAFETY: one value reference and one value.
+        let s = unsafe { (self.fmu.functions.set_integer)(self.c, &vr, 1, &value) };
+        self.check(s, "fmi2SetInteger")
+    }
+
+    pub fn set_boolean(&self, vr: ValueReference, value: bool) -> Result<(), String> {
+        let v = c_int::from(value);
+        // SAFETY: one value reference and one value.
+        let s = unsafe { (self.fmu.functions.set_boolean)(self.c, &vr, 1, &v) };
+        self.check(s, "fmi2SetBoolean")
+    }
+
+    pub fn set_string(&self, vr: ValueReference, value: &str) -> Result<(), String> {
+        let v = CString::new(value).map_err(|e| e.to_string())?;
+        let p: *const c_char = v.as_ptr();
+        // SAFETY: one value reference and one NUL-terminated string.
+        let s = unsafe { (self.fmu.functions.set_string)(self.c, &vr, 1, &p) };
+        self.check(s, "fmi2SetString")
+    }
+
+    pub fn do_step(&self, t: f64, h: f64) -> Result<(), String> {
+        // SAFETY: a live instance of this FMU.
+        let s = unsafe { (self.fmu.functions.do_step)(self.c, t, h, 1) };
+        self.check(s, &format!("fmi2DoStep at t = {t} s"))
+    }
+}
+
+impl Drop for Slave<'_> {
+    fn drop(&mut self) {
+        if !self.c.is_null() {
+            // SAFETY: a live instance, freed once; its callbacks are still alive.
+            unsafe { (self.fmu.functions.free)(self.c) };
+        }
+    }
+}
+
+unsafe extern "C" fn calloc(n: usize, size: usize) -> *mut c_void {
+    // SAFETY: libc's calloc, as FMI's allocateMemory asks.
+    unsafe { libc::calloc(n, size) }
+}
+
+unsafe extern "C" fn free(p: *mut c_void) {
+    // SAFETY: libc's free of a block from `calloc` above (or NULL).
+    unsafe { libc::free(p) }
+}

@@ -1,0 +1,174 @@
+//! One leg on the runner's side: its FMU instance and its protocol-2 ports.
+
+use iceoryx2::port::listener::Listener;
+use iceoryx2::port::publisher::Publisher;
+use iceoryx2::port::subscriber::Subscriber;
+use iceoryx2::prelude::*;
+use quadleg_fmi::ffi::ValueReference;
+use quadleg_plant::ipc::names::{LegName, Services};
+use quadleg_plant::ipc::node::service_name;
+use quadleg_plant::ipc::realtime::COMMAND_BUFFER;
+use quadleg_plant::ipc::rt::now_ns;
+use quadleg_plant::ipc::server::MAX_NODES;
+use quadleg_plant::ipc::{JointCommand, JointState, REALTIME_VERSION, command_flags};
+
+use crate::fmu::{Fmu, Slave};
+
+type S = ipc::Service;
+
+/// The FMU variables the runner exchanges every tick.
+pub struct Vrs {
+    /// q_meas[1..3], qd_meas[1..3].
+    pub inputs: [ValueReference; 6],
+    /// tau[1..3].
+    pub tau: [ValueReference; 3],
+    /// rmse[1..3], rmse_norm, energy.
+    pub metrics: [ValueReference; 5],
+}
+
+impl Vrs {
+    pub fn of(fmu: &Fmu) -> Result<Self, String> {
+        let vr = |n: &str| fmu.variable(n).map(|v| v.vr);
+        let three = |base: &str| -> Result<[ValueReference; 3], String> {
+            Ok([
+                vr(&format!("{base}[1]"))?,
+                vr(&format!("{base}[2]"))?,
+                vr(&format!("{base}[3]"))?,
+            ])
+        };
+        let (q, qd) = (three("q_meas")?, three("qd_meas")?);
+        let rmse = three("rmse")?;
+        Ok(Self {
+            inputs: [q[0], q[1], q[2], qd[0], qd[1], qd[2]],
+            tau: three("tau")?,
+            metrics: [rmse[0], rmse[1], rmse[2], vr("rmse_norm")?, vr("energy")?],
+        })
+    }
+}
+
+/// One row of `--trace`: what the plant reported at t_k and what was sent for k.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct TraceRow {
+    pub state: JointState,
+    pub tau: [f64; 3],
+}
+
+pub struct Leg<'a> {
+    pub name: LegName,
+    pub slave: Slave<'a>,
+    states: Subscriber<S, JointState, ()>,
+    commands: Publisher<S, JointCommand, ()>,
+    pub wake: Listener<S>,
+    /// The newest state received.
+    pub latest: Option<JointState>,
+    /// The plant's miss and saturation counters when the run started.
+    pub first: Option<JointState>,
+    /// The last period the FMU stepped, and the torque it gave.
+    pub stepped: Option<(u64, [f64; 3])>,
+    pub trace: Vec<TraceRow>,
+}
+
+impl<'a> Leg<'a> {
+    pub fn new(node: &Node<S>, name: LegName, slave: Slave<'a>) -> Result<Self, String> {
+        let names = Services::of(&name);
+        let err = |what: &str, service: &str, e: &dyn core::fmt::Debug| {
+            format!("leg `{name}`: {what} {service}: {e:?}")
+        };
+        let states = node
+            .service_builder(&service_name(&names.rt_state)?)
+            .publish_subscribe::<JointState>()
+            .max_nodes(MAX_NODES)
+            .max_subscribers(MAX_NODES)
+            .open_or_create()
+            .map_err(|e| err("cannot open", &names.rt_state, &e))?
+            .subscriber_builder()
+            .buffer_size(2)
+            .create()
+            .map_err(|e| err("cannot subscribe to", &names.rt_state, &e))?;
+        let commands = node
+            .service_builder(&service_name(&names.rt_command)?)
+            .publish_subscribe::<JointCommand>()
+            .max_nodes(MAX_NODES)
+            .max_publishers(MAX_NODES)
+            .subscriber_max_buffer_size(COMMAND_BUFFER)
+            .open_or_create()
+            .map_err(|e| err("cannot open", &names.rt_command, &e))?
+            .publisher_builder()
+            .backpressure_strategy(BackpressureStrategy::DiscardData)
+            .create()
+            .map_err(|e| err("cannot publish on", &names.rt_command, &e))?;
+        let wake = node
+            .service_builder(&service_name(&names.rt_wake)?)
+            .event()
+            .max_nodes(MAX_NODES)
+            .open_or_create()
+            .map_err(|e| err("cannot open", &names.rt_wake, &e))?
+            .listener_builder()
+            .create()
+            .map_err(|e| err("cannot listen on", &names.rt_wake, &e))?;
+        Ok(Self {
+            name,
+            slave,
+            states,
+            commands,
+            wake,
+            latest: None,
+            first: None,
+            stepped: None,
+            trace: Vec::new(),
+        })
+    }
+
+    /// Takes every state that arrived; returns the newest if it is newer than
+    /// `after` (a period start, ns).
+    pub fn receive(&mut self, after: u64) -> Result<Option<JointState>, String> {
+        let mut fresh = None;
+        while let Some(sample) = self
+            .states
+            .receive()
+            .map_err(|e| format!("leg `{}`: states: {e:?}", self.name))?
+        {
+            let s = *sample;
+            if s.version != REALTIME_VERSION {
+                return Err(format!(
+                    "leg `{}`: the plant speaks protocol {}, this runner {REALTIME_VERSION}",
+                    self.name, s.version
+                ));
+            }
+            if s.period_start_ns > after {
+                fresh = Some(s);
+            }
+            self.latest = Some(s);
+        }
+        Ok(fresh)
+    }
+
+    /// Sends the command for period `state.k`; returns when it was sent.
+    pub fn send(&self, state: &JointState, tau: [f64; 3], flags: u32) -> Result<u64, String> {
+        let sample = self
+            .commands
+            .loan_uninit()
+            .map_err(|e| format!("leg `{}`: cannot loan a command: {e:?}", self.name))?;
+        let sent_ns = now_ns();
+        let sample = sample.write_payload(JointCommand {
+            version: REALTIME_VERSION,
+            flags,
+            k: state.k,
+            tau,
+            state_stamp_ns: state.stamp_ns,
+            sent_ns,
+        });
+        sample
+            .send()
+            .map_err(|e| format!("leg `{}`: cannot send a command: {e:?}", self.name))?;
+        Ok(sent_ns)
+    }
+
+    /// Asks the plant for its safe action (zero torque plus damping), for the
+    /// newest period it announced.
+    pub fn send_safe(&self) {
+        if let Some(s) = &self.latest {
+            let _ = self.send(s, [0.0; 3], command_flags::SAFE);
+        }
+    }
+}

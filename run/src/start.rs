@@ -1,0 +1,73 @@
+//! `--set NAME=VALUE`: start values, checked against the FMU's description before
+//! any instance exists, and set in initialization mode.
+
+use fmi_schema::fmi2::Causality;
+use quadleg_core::ControllerKind;
+use quadleg_fmi::Enumeration;
+
+use crate::fmu::{Fmu, Kind, Slave, Variable};
+
+/// A typed start value.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Value {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+    String(String),
+}
+
+/// The variables the runner sets itself: the coupling is its job.
+pub const OWNED: [&str; 2] = ["plant", "leg"];
+
+/// Parses `NAME=VALUE` for the FMU's variable NAME.
+pub fn parse(fmu: &Fmu, text: &str) -> Result<(Variable, Value), String> {
+    let (name, value) = text
+        .split_once('=')
+        .ok_or_else(|| format!("--set {text}: write NAME=VALUE"))?;
+    let (name, value) = (name.trim(), value.trim());
+    if OWNED.contains(&name) {
+        return Err(format!(
+            "--set {text}: the runner sets `{name}` itself (plant = external, leg = each --leg)"
+        ));
+    }
+    let v = fmu
+        .variable(name)
+        .map_err(|e| format!("--set {text}: {e}"))?;
+    if v.causality != Causality::Parameter {
+        return Err(format!(
+            "--set {text}: `{name}` is not a parameter (its causality is {})",
+            v.causality
+        ));
+    }
+    let bad = |what: &str| format!("--set {text}: `{value}` is not {what}");
+    let parsed = match v.kind {
+        Kind::Real => Value::Real(value.parse().map_err(|_| bad("a number"))?),
+        Kind::Integer => Value::Integer(value.parse().map_err(|_| bad("an integer"))?),
+        Kind::Boolean => Value::Boolean(match value {
+            "true" | "1" => true,
+            "false" | "0" => false,
+            _ => return Err(bad("true or false")),
+        }),
+        Kind::String => Value::String(value.to_owned()),
+        // An item's code, or for `controller` its name (SMC, TJ, ATJ).
+        Kind::Enumeration => Value::Integer(match value.parse() {
+            Ok(code) => code,
+            Err(_) if name == "controller" => ControllerKind::from_item_name(value)
+                .map(ControllerKind::code)
+                .ok_or_else(|| bad("a controller (SMC, TJ, ATJ or its code)"))?,
+            Err(_) => return Err(bad("an enumeration code")),
+        }),
+    };
+    Ok((v.clone(), parsed))
+}
+
+/// Sets one start value; the FMU's own checks name a value it refuses.
+pub fn apply(slave: &Slave, var: &Variable, value: &Value) -> Result<(), String> {
+    match value {
+        Value::Real(x) => slave.set_reals(&[var.vr], &[*x]),
+        Value::Integer(i) => slave.set_integer(var.vr, *i),
+        Value::Boolean(b) => slave.set_boolean(var.vr, *b),
+        Value::String(s) => slave.set_string(var.vr, s),
+    }
+    .map_err(|e| format!("{} = {value:?}: {e}", var.name))
+}
