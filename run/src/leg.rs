@@ -7,7 +7,7 @@ use iceoryx2::prelude::*;
 use quadleg_fmi::ffi::ValueReference;
 use quadleg_plant::ipc::names::{LegName, Services};
 use quadleg_plant::ipc::node::service_name;
-use quadleg_plant::ipc::realtime::COMMAND_BUFFER;
+use quadleg_plant::ipc::realtime::{COMMAND_BUFFER, STATE_BUFFER};
 use quadleg_plant::ipc::rt::now_ns;
 use quadleg_plant::ipc::server::MAX_NODES;
 use quadleg_plant::ipc::{JointCommand, JointState, REALTIME_VERSION, command_flags};
@@ -79,6 +79,7 @@ impl<'a> Leg<'a> {
             .publish_subscribe::<JointState>()
             .max_nodes(MAX_NODES)
             .max_subscribers(MAX_NODES)
+            .subscriber_max_buffer_size(STATE_BUFFER)
             .open_or_create()
             .map_err(|e| err("cannot open", &names.rt_state, &e))?
             .subscriber_builder()

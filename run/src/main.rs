@@ -76,6 +76,9 @@ pub struct Cli {
     /// Test only: feed the FMU a NaN measurement at this tick.
     #[arg(long, hide = true)]
     pub test_nan_at: Option<u64>,
+    /// Test only: hang for this many seconds while stopping (to test a second signal).
+    #[arg(long, hide = true)]
+    pub test_hang_on_stop: Option<u64>,
 }
 
 fn main() -> ExitCode {

@@ -87,6 +87,9 @@ pub fn run(cli: &Cli, stop: &AtomicBool) -> Result<(), String> {
     for leg in &legs {
         leg.send_safe();
     }
+    if let Some(s) = cli.test_hang_on_stop {
+        std::thread::sleep(Duration::from_secs(s));
+    }
     let mut stats = outcome.stats;
     finish(&mut legs, &vrs, &mut stats);
     if let Some(path) = &cli.trace {
@@ -176,10 +179,17 @@ fn realtime_setup(cli: &Cli) -> serde_json::Value {
 }
 
 /// Waits for every leg's first state and checks the plant's period.
-fn first_states(legs: &mut [Leg], period_fmu: f64) -> Result<JointState, String> {
+fn first_states(
+    legs: &mut [Leg],
+    period_fmu: f64,
+    stop: &AtomicBool,
+) -> Result<JointState, String> {
     let until = now_ns() + STARTUP.as_nanos() as u64;
     for leg in legs.iter_mut() {
         while leg.latest.is_none() {
+            if stop.load(Ordering::Relaxed) {
+                return Err("stopped by a signal before the plant was found".into());
+            }
             leg.receive(0)?;
             if now_ns() > until {
                 return Err(format!(
@@ -232,7 +242,7 @@ fn run_loop(
     t_f: f64,
     stats: &mut Stats,
 ) -> Result<(), String> {
-    let clock = first_states(legs, period)?;
+    let clock = first_states(legs, period, stop)?;
     let duration = cli.duration.unwrap_or(t_f);
     if !(duration.is_finite() && duration > 0.0 && duration <= 86_400.0) {
         return Err(format!(

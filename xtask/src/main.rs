@@ -83,8 +83,9 @@ fn test() -> Result {
         "-D",
         "warnings",
     ]))?;
-    run(cargo().args(["test", "--workspace", "--release"]))?;
+    // The runner's tests load the packaged FMU, so it is packaged first.
     let fmu = fmu()?;
+    run(cargo().args(["test", "--workspace", "--release"]))?;
     processes(false)?;
     let python = venv()?;
     debian(&[("stress-ng", "stress-ng")])?;

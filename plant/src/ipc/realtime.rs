@@ -37,6 +37,9 @@ pub const DEFAULT_DAMPING: f64 = 1.0;
 /// How many commands a plant keeps per leg between two latches.
 pub const COMMAND_BUFFER: usize = 8;
 
+/// The most states a subscriber may keep (a runner keeps 2; a recorder more).
+pub const STATE_BUFFER: usize = 256;
+
 /// A real-time plant's schedule and its safety settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Settings {
@@ -127,6 +130,8 @@ pub struct Driver {
     started: bool,
     /// The last commanded torque, after the limits: what a miss holds.
     held: Vec3,
+    /// The last command asked for the safe action: a miss keeps applying it.
+    held_safe: bool,
     /// What was applied over the last period.
     applied: Vec3,
     status: u32,
@@ -149,6 +154,7 @@ impl Driver {
             k: 0,
             started: false,
             held: Vec3::zeros(),
+            held_safe: false,
             applied: Vec3::zeros(),
             status: state_status::WAITING,
             missing_in_row: 0,
@@ -216,11 +222,13 @@ impl Driver {
         let wanted = match command {
             Some(c) if c.flags & command_flags::SAFE != 0 => {
                 self.missing_in_row = 0;
+                self.held_safe = true;
                 status |= state_status::SAFE;
                 self.safe_action()
             }
             Some(c) => {
                 self.missing_in_row = 0;
+                self.held_safe = false;
                 let tau = Vec3::from(c.tau);
                 self.held = self.clip(&tau).0;
                 tau
@@ -232,6 +240,10 @@ impl Driver {
                 if self.missing_in_row >= self.settings.watchdog {
                     status |= state_status::WATCHDOG;
                     self.counts.watchdog_periods += 1;
+                    self.safe_action()
+                } else if self.held_safe {
+                    // After a SAFE command, holding means staying safe.
+                    status |= state_status::SAFE;
                     self.safe_action()
                 } else {
                     self.held
@@ -288,6 +300,7 @@ impl RealTimeLeg {
             .publish_subscribe::<JointState>()
             .max_nodes(MAX_NODES)
             .max_subscribers(MAX_NODES)
+            .subscriber_max_buffer_size(STATE_BUFFER)
             .open_or_create()
             .map_err(|e| err("cannot open", &names.rt_state)(&e))?;
         if states.dynamic_config().number_of_publishers() > 0 {
