@@ -25,6 +25,15 @@ def services(leg):
     }
 
 
+def realtime_services(leg):
+    """Protocol 2: the iceoryx2 service names of one leg."""
+    return {
+        "state": f"quadleg/{leg}/rt/state",
+        "command": f"quadleg/{leg}/rt/command",
+        "wake": f"quadleg/{leg}/rt/wake",
+    }
+
+
 def zenoh_keys(leg):
     """The zenoh key expressions the bridge declares for one leg."""
     return {"telemetry": f"quadleg/{leg}/telemetry", "status": f"quadleg/{leg}/status", "alive": f"quadleg/{leg}/alive"}
@@ -37,6 +46,13 @@ TELEMETRY_WAKE = "quadleg/telemetry/wake"
 TELEMETRY_WAKE_SETTINGS = {"max_nodes": 128, "max_notifiers": 128, "max_listeners": 8, "event_id_max_value": 2}
 WAKE_SAMPLES, WAKE_ANNOUNCED = 1, 2
 
+
+# Protocol 2 (a plant that keeps its own time).
+REALTIME_VERSION = 2
+STATE_WAITING, STATE_MISSED, STATE_WATCHDOG, STATE_SATURATED, STATE_SAFE, STATE_DIVERGED = 1, 2, 4, 8, 16, 32
+COMMAND_SAFE = 1
+# Service settings: a peer that opens or creates a protocol-2 service asks for these.
+REALTIME_SETTINGS = {"max_nodes": 16, "state_subscriber_max_buffer_size": 256, "command_subscriber_max_buffer_size": 8}
 
 class PlantParams(ctypes.Structure):
     """136 bytes."""
@@ -135,6 +151,57 @@ class Telemetry(ctypes.Structure):
 
 TELEMETRY_FORMAT = struct.Struct("<IIQQd3d3d3d3d3d3d3d3d3ddd")
 assert ctypes.sizeof(Telemetry) == TELEMETRY_FORMAT.size == 264
+
+
+class JointState(ctypes.Structure):
+    """144 bytes, protocol 2, real-time plant → controller, once per period."""
+
+    _fields_ = [
+        ("version", ctypes.c_uint32),  # 2
+        ("status", ctypes.c_uint32),  # bits: 1 WAITING, 2 MISSED, 4 WATCHDOG, 8 SATURATED, 16 SAFE, 32 DIVERGED (see below)
+        ("k", ctypes.c_uint64),  # the period this state starts; a command for it carries the same k
+        ("t", ctypes.c_double),  # t_k = k T, s
+        ("stamp_ns", ctypes.c_uint64),  # CLOCK_MONOTONIC at publication, ns
+        ("period_start_ns", ctypes.c_uint64),  # CLOCK_MONOTONIC of period k's scheduled start, ns
+        ("period_ns", ctypes.c_uint64),  # T, ns
+        ("deadline_ns", ctypes.c_uint64),  # D: the command for k must arrive by period_start_ns + D, ns
+        ("q", ctypes.c_double * 3),  # joint angles at t_k, rad
+        ("qd", ctypes.c_double * 3),  # joint rates at t_k, rad/s
+        ("tau", ctypes.c_double * 3),  # the torque applied over period k − 1 (after limits, hold or safe action), N·m
+        ("misses", ctypes.c_uint64),  # periods whose command missed its deadline, since the plant started
+        ("saturations", ctypes.c_uint64),  # periods whose torque was clipped, since the plant started
+    ]
+
+    @staticmethod
+    def type_name():
+        """The iceoryx2 type name a peer must declare."""
+        return "quadleg::JointState.v2"
+
+
+JOINT_STATE_FORMAT = struct.Struct("<IIQdQQQQ3d3d3dQQ")
+assert ctypes.sizeof(JointState) == JOINT_STATE_FORMAT.size == 144
+
+
+class JointCommand(ctypes.Structure):
+    """56 bytes, protocol 2, controller → real-time plant, once per period."""
+
+    _fields_ = [
+        ("version", ctypes.c_uint32),  # 2
+        ("flags", ctypes.c_uint32),  # bit 0 SAFE: apply the safe action instead of `tau`
+        ("k", ctypes.c_uint64),  # the period it is for: the `k` of the state it answers
+        ("tau", ctypes.c_double * 3),  # joint torques to hold over period k, N·m (finite)
+        ("state_stamp_ns", ctypes.c_uint64),  # the answered state's `stamp_ns` (for latency; not checked)
+        ("sent_ns", ctypes.c_uint64),  # CLOCK_MONOTONIC when sent, ns (not checked)
+    ]
+
+    @staticmethod
+    def type_name():
+        """The iceoryx2 type name a peer must declare."""
+        return "quadleg::JointCommand.v2"
+
+
+JOINT_COMMAND_FORMAT = struct.Struct("<IIQ3dQQ")
+assert ctypes.sizeof(JointCommand) == JOINT_COMMAND_FORMAT.size == 56
 
 
 TelemetryRecord = namedtuple("TelemetryRecord", [f[0] for f in Telemetry._fields_])

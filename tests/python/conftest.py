@@ -30,6 +30,7 @@ FMU = Path(os.environ.get("QUADLEG_FMU", ROOT / "target/fmu/QuadLegController.fm
 QUADLEG = Path(os.environ.get("QUADLEG_BIN", ROOT / "target/release/quadleg"))
 PLANT = Path(os.environ.get("QUADLEG_PLANT", ROOT / "target/release/quadleg-plant"))
 BRIDGE = Path(os.environ.get("QUADLEG_BRIDGE", ROOT / "target/release/quadleg-bridge"))
+RUN = Path(os.environ.get("QUADLEG_RUN", ROOT / "target/release/quadleg-run"))
 def _items(type_name):
     """An enumeration's items from the tracked model description: the codes are
     defined once, on the Rust enums, and reach Python only through the XML."""

@@ -113,7 +113,8 @@ fn test() -> Result {
         .env(
             "QUADLEG_BRIDGE",
             target.join("release").join("quadleg-bridge"),
-        ))
+        )
+        .env("QUADLEG_RUN", target.join("release").join("quadleg-run")))
 }
 
 /// Builds the `quadleg-plant` and `quadleg-bridge` binaries the Python tests start,
@@ -127,6 +128,8 @@ fn processes(examples: bool) -> Result {
         "quadleg-plant",
         "--package",
         "quadleg-bridge",
+        "--package",
+        "quadleg-run",
         "--bins",
     ]);
     if examples {

@@ -8,7 +8,8 @@ use std::mem::{offset_of, size_of};
 
 use super::names::{LegName, ROOT, Services};
 use super::{
-    PROTOCOL_VERSION, PlantParams, PlantRequest, PlantResponse, Telemetry, flags, kind, status,
+    JointCommand, JointState, PROTOCOL_VERSION, PlantParams, PlantRequest, PlantResponse,
+    REALTIME_VERSION, Telemetry, command_flags, flags, kind, state_status, status,
 };
 
 /// A field's element type.
@@ -232,7 +233,129 @@ pub const TELEMETRY: Message = Message {
     ],
 };
 
-pub const MESSAGES: [&Message; 4] = [&PARAMS, &REQUEST, &RESPONSE, &TELEMETRY];
+pub const JOINT_STATE: Message = Message {
+    name: "JointState",
+    type_name: "quadleg::JointState.v2",
+    size: size_of::<JointState>(),
+    direction: "protocol 2, real-time plant → controller, once per period",
+    fields: &[
+        field!(JointState, version, U32, 1, "2"),
+        field!(
+            JointState,
+            status,
+            U32,
+            1,
+            "bits: 1 WAITING, 2 MISSED, 4 WATCHDOG, 8 SATURATED, 16 SAFE, 32 DIVERGED (see below)"
+        ),
+        field!(
+            JointState,
+            k,
+            U64,
+            1,
+            "the period this state starts; a command for it carries the same k"
+        ),
+        field!(JointState, t, F64, 1, "t_k = k T, s"),
+        field!(
+            JointState,
+            stamp_ns,
+            U64,
+            1,
+            "CLOCK_MONOTONIC at publication, ns"
+        ),
+        field!(
+            JointState,
+            period_start_ns,
+            U64,
+            1,
+            "CLOCK_MONOTONIC of period k's scheduled start, ns"
+        ),
+        field!(JointState, period_ns, U64, 1, "T, ns"),
+        field!(
+            JointState,
+            deadline_ns,
+            U64,
+            1,
+            "D: the command for k must arrive by period_start_ns + D, ns"
+        ),
+        field!(JointState, q, F64, 3, "joint angles at t_k, rad"),
+        field!(JointState, qd, F64, 3, "joint rates at t_k, rad/s"),
+        field!(
+            JointState,
+            tau,
+            F64,
+            3,
+            "the torque applied over period k − 1 (after limits, hold or safe action), N·m"
+        ),
+        field!(
+            JointState,
+            misses,
+            U64,
+            1,
+            "periods whose command missed its deadline, since the plant started"
+        ),
+        field!(
+            JointState,
+            saturations,
+            U64,
+            1,
+            "periods whose torque was clipped, since the plant started"
+        ),
+    ],
+};
+
+pub const JOINT_COMMAND: Message = Message {
+    name: "JointCommand",
+    type_name: "quadleg::JointCommand.v2",
+    size: size_of::<JointCommand>(),
+    direction: "protocol 2, controller → real-time plant, once per period",
+    fields: &[
+        field!(JointCommand, version, U32, 1, "2"),
+        field!(
+            JointCommand,
+            flags,
+            U32,
+            1,
+            "bit 0 SAFE: apply the safe action instead of `tau`"
+        ),
+        field!(
+            JointCommand,
+            k,
+            U64,
+            1,
+            "the period it is for: the `k` of the state it answers"
+        ),
+        field!(
+            JointCommand,
+            tau,
+            F64,
+            3,
+            "joint torques to hold over period k, N·m (finite)"
+        ),
+        field!(
+            JointCommand,
+            state_stamp_ns,
+            U64,
+            1,
+            "the answered state's `stamp_ns` (for latency; not checked)"
+        ),
+        field!(
+            JointCommand,
+            sent_ns,
+            U64,
+            1,
+            "CLOCK_MONOTONIC when sent, ns (not checked)"
+        ),
+    ],
+};
+
+pub const MESSAGES: [&Message; 6] = [
+    &PARAMS,
+    &REQUEST,
+    &RESPONSE,
+    &TELEMETRY,
+    &JOINT_STATE,
+    &JOINT_COMMAND,
+];
 
 impl Message {
     /// Whether the rows tile the struct: contiguous, in order, to its last byte.
@@ -410,6 +533,13 @@ pub fn python_module() -> String {
     );
     let _ = writeln!(
         s,
+        "def realtime_services(leg):\n    \"\"\"Protocol 2: the iceoryx2 service names of one leg.\"\"\"\n    return {{\n        \"state\": {},\n        \"command\": {},\n        \"wake\": {},\n    }}\n\n",
+        f(&sv.rt_state),
+        f(&sv.rt_command),
+        f(&sv.rt_wake)
+    );
+    let _ = writeln!(
+        s,
         "def zenoh_keys(leg):\n    \"\"\"The zenoh key expressions the bridge declares for one leg.\"\"\"\n    return {{\"telemetry\": {}, \"status\": {}, \"alive\": {}}}\n\n",
         f(&keys.telemetry),
         f(&keys.status),
@@ -434,6 +564,28 @@ pub fn python_module() -> String {
         b = tm::SUBSCRIBER_BUFFER,
         w = tm::WAKE_PORTS,
     );
+    {
+        use super::realtime as rt;
+        use state_status as st;
+        let _ = writeln!(
+            s,
+            "# Protocol 2 (a plant that keeps its own time).\nREALTIME_VERSION = {REALTIME_VERSION}\n\
+             STATE_WAITING, STATE_MISSED, STATE_WATCHDOG, STATE_SATURATED, STATE_SAFE, STATE_DIVERGED = {}, {}, {}, {}, {}, {}\n\
+             COMMAND_SAFE = {}\n\
+             # Service settings: a peer that opens or creates a protocol-2 service asks for these.\n\
+             REALTIME_SETTINGS = {{\"max_nodes\": {}, \"state_subscriber_max_buffer_size\": {}, \"command_subscriber_max_buffer_size\": {}}}\n",
+            st::WAITING,
+            st::MISSED,
+            st::WATCHDOG,
+            st::SATURATED,
+            st::SAFE,
+            st::DIVERGED,
+            command_flags::SAFE,
+            super::server::MAX_NODES,
+            rt::STATE_BUFFER,
+            rt::COMMAND_BUFFER,
+        );
+    }
     for m in MESSAGES {
         m.python_class(&mut s);
     }
