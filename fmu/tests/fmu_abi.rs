@@ -127,3 +127,18 @@ fn the_scenario_and_the_fmu_share_each_range() {
     }
     Config::default().validate().unwrap();
 }
+
+/// A host that publishes the FMU's telemetry (quadleg-run) reads these outputs by
+/// name: each is a Real output of the FMU.
+#[test]
+fn every_telemetry_field_is_an_fmu_output() {
+    let info = LegController::info();
+    for name in quadleg_plant::ipc::telemetry::fmu_outputs() {
+        let v = info
+            .variables
+            .iter()
+            .find(|v| v.name == name)
+            .unwrap_or_else(|| panic!("no FMU variable `{name}`"));
+        assert_eq!(v.causality, quadleg_fmi::Causality::Output, "{name}");
+    }
+}

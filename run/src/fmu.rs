@@ -30,6 +30,7 @@ type Free = unsafe extern "C" fn(Component);
 type Setup = unsafe extern "C" fn(Component, c_int, f64, f64, c_int, f64) -> c_int;
 type Plain = unsafe extern "C" fn(Component) -> c_int;
 type GetReal = unsafe extern "C" fn(Component, *const ValueReference, usize, *mut f64) -> c_int;
+type GetInt = unsafe extern "C" fn(Component, *const ValueReference, usize, *mut c_int) -> c_int;
 type SetReal = unsafe extern "C" fn(Component, *const ValueReference, usize, *const f64) -> c_int;
 type SetInt = unsafe extern "C" fn(Component, *const ValueReference, usize, *const c_int) -> c_int;
 type SetString =
@@ -45,6 +46,7 @@ struct Functions {
     exit_init: Plain,
     terminate: Plain,
     get_real: GetReal,
+    get_integer: GetInt,
     set_real: SetReal,
     set_integer: SetInt,
     set_boolean: SetInt,
@@ -205,6 +207,7 @@ fn resolve(lib: &libloading::Library, so: &Path) -> Result<Functions, String> {
         exit_init: get(lib, so, "fmi2ExitInitializationMode")?,
         terminate: get(lib, so, "fmi2Terminate")?,
         get_real: get(lib, so, "fmi2GetReal")?,
+        get_integer: get(lib, so, "fmi2GetInteger")?,
         set_real: get(lib, so, "fmi2SetReal")?,
         set_integer: get(lib, so, "fmi2SetInteger")?,
         set_boolean: get(lib, so, "fmi2SetBoolean")?,
@@ -347,6 +350,13 @@ impl<'a> Slave<'a> {
             (self.fmu.functions.get_real)(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
         };
         self.check(s, "fmi2GetReal")
+    }
+
+    pub fn get_integer(&self, vr: ValueReference) -> Result<i32, String> {
+        let mut v: c_int = 0;
+        // SAFETY: one value reference and one out-value.
+        let s = unsafe { (self.fmu.functions.get_integer)(self.c, &vr, 1, &mut v) };
+        self.check(s, "fmi2GetInteger").map(|()| v)
     }
 
     pub fn set_reals(&self, vrs: &[ValueReference], values: &[f64]) -> Result<(), String> {

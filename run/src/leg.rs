@@ -5,11 +5,13 @@ use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
 use quadleg_fmi::ffi::ValueReference;
+use quadleg_plant::ipc::Telemetry;
 use quadleg_plant::ipc::names::{LegName, Services};
 use quadleg_plant::ipc::node::service_name;
 use quadleg_plant::ipc::realtime::{COMMAND_BUFFER, STATE_BUFFER};
 use quadleg_plant::ipc::rt::now_ns;
 use quadleg_plant::ipc::server::MAX_NODES;
+use quadleg_plant::ipc::telemetry::{OUTPUT_VALUES, TelemetryPublisher, fmu_outputs};
 use quadleg_plant::ipc::{JointCommand, JointState, REALTIME_VERSION, command_flags};
 
 use crate::fmu::{Fmu, Slave};
@@ -24,6 +26,9 @@ pub struct Vrs {
     pub tau: [ValueReference; 3],
     /// rmse[1..3], rmse_norm, energy.
     pub metrics: [ValueReference; 5],
+    /// The outputs a telemetry record holds, in its order.
+    pub telemetry: [ValueReference; OUTPUT_VALUES],
+    pub controller: ValueReference,
 }
 
 impl Vrs {
@@ -38,7 +43,14 @@ impl Vrs {
         };
         let (q, qd) = (three("q_meas")?, three("qd_meas")?);
         let rmse = three("rmse")?;
+        let names = fmu_outputs();
+        let mut telemetry = [0; OUTPUT_VALUES];
+        for (slot, name) in telemetry.iter_mut().zip(&names) {
+            *slot = vr(name)?;
+        }
         Ok(Self {
+            telemetry,
+            controller: vr("controller")?,
             inputs: [q[0], q[1], q[2], qd[0], qd[1], qd[2]],
             tau: three("tau")?,
             metrics: [rmse[0], rmse[1], rmse[2], vr("rmse_norm")?, vr("energy")?],
@@ -66,10 +78,16 @@ pub struct Leg<'a> {
     /// The last period the FMU stepped, and the torque it gave.
     pub stepped: Option<(u64, [f64; 3])>,
     pub trace: Vec<TraceRow>,
+    telemetry: TelemetryPublisher,
+    controller: u32,
+    /// Telemetry samples that failed to publish.
+    pub telemetry_failures: u64,
 }
 
 impl<'a> Leg<'a> {
-    pub fn new(node: &Node<S>, name: LegName, slave: Slave<'a>) -> Result<Self, String> {
+    pub fn new(node: &Node<S>, name: LegName, slave: Slave<'a>, vrs: &Vrs) -> Result<Self, String> {
+        let controller = slave.get_integer(vrs.controller)? as u32;
+        let telemetry = TelemetryPublisher::new(&name)?;
         let names = Services::of(&name);
         let err = |what: &str, service: &str, e: &dyn core::fmt::Debug| {
             format!("leg `{name}`: {what} {service}: {e:?}")
@@ -117,6 +135,9 @@ impl<'a> Leg<'a> {
             first: None,
             stepped: None,
             trace: Vec::new(),
+            telemetry,
+            controller,
+            telemetry_failures: 0,
         })
     }
 
@@ -163,6 +184,29 @@ impl<'a> Leg<'a> {
             .send()
             .map_err(|e| format!("leg `{}`: cannot send a command: {e:?}", self.name))?;
         Ok(sent_ns)
+    }
+
+    /// Publishes the FMU's outputs after the step for `state` as telemetry, off
+    /// the command's path. A failure is counted, and said once.
+    pub fn publish_telemetry(&mut self, vrs: &Vrs, state: &JointState) {
+        let mut v = [0.0; OUTPUT_VALUES];
+        let sent = self.slave.get_reals(&vrs.telemetry, &mut v).and_then(|()| {
+            self.telemetry.publish(Telemetry::from_outputs(
+                self.controller,
+                state.k,
+                state.t,
+                &v,
+            ))
+        });
+        if let Err(e) = sent {
+            if self.telemetry_failures == 0 {
+                eprintln!(
+                    "quadleg-run: warning: leg `{}`: telemetry: {e}; the run goes on, counting lost samples",
+                    self.name
+                );
+            }
+            self.telemetry_failures += 1;
+        }
     }
 
     /// Asks the plant for its safe action (zero torque plus damping), for the

@@ -80,7 +80,7 @@ pub fn run(cli: &Cli, stop: &AtomicBool) -> Result<(), String> {
             )
             .map_err(|e| format!("leg `{name}`: {e}"))?;
         (period_fmu, t_f) = (v[0], v[1]);
-        legs.push(Leg::new(&node, name, slave)?);
+        legs.push(Leg::new(&node, name, slave, &vrs)?);
     }
     let setup = realtime_setup(cli);
     let outcome = drive(cli, stop, &mut legs, &vrs, period_fmu, t_f, setup);
@@ -140,8 +140,9 @@ fn instantiate<'a>(
     slave
         .set_string(fmu.variable("leg")?.vr, name.as_str())
         .map_err(at)?;
+    // The runner publishes telemetry itself, after the command (see leg.rs).
     slave
-        .set_boolean(fmu.variable("telemetry")?.vr, true)
+        .set_boolean(fmu.variable("telemetry")?.vr, false)
         .map_err(at)?;
     for (var, value) in sets {
         start::apply(&slave, var, value).map_err(at)?;
@@ -282,6 +283,7 @@ fn run_loop(
         let give_up = next_start + deadline_ns;
         let mut tick_start = None;
         let mut compute = 0;
+        let mut pending = [None; MAX_LEGS];
         for (i, leg) in legs.iter_mut().enumerate() {
             if done[i] {
                 continue;
@@ -329,6 +331,7 @@ fn run_loop(
             if cli.trace.is_some() {
                 leg.trace.push(TraceRow { state, tau });
             }
+            pending[i] = Some(state);
             if state.k >= last_k {
                 // t_f: the step above only observed the final state.
                 done[i] = true;
@@ -341,6 +344,12 @@ fn run_loop(
             stats.command.record(sent.saturating_sub(state.stamp_ns));
             if sent > state.period_start_ns + state.deadline_ns {
                 stats.late_sends += 1;
+            }
+        }
+        // Telemetry once every leg's command is out: it never delays a command.
+        for (leg, state) in legs.iter_mut().zip(pending.iter_mut()) {
+            if let Some(state) = state.take() {
+                leg.publish_telemetry(vrs, &state);
             }
         }
         if let Some(s) = tick_start {
@@ -448,6 +457,7 @@ fn finish(legs: &mut [Leg], vrs: &Vrs, stats: &mut Stats) {
             rmse: [m[0], m[1], m[2]],
             rmse_norm: m[3],
             energy: m[4],
+            telemetry_failures: leg.telemetry_failures,
         });
         let _ = leg.slave.terminate();
     }

@@ -16,8 +16,9 @@ pub enum Value {
     String(String),
 }
 
-/// The variables the runner sets itself: the coupling is its job.
-pub const OWNED: [&str; 2] = ["plant", "leg"];
+/// The variables the runner sets itself: the coupling is its job, and so is
+/// telemetry, which it publishes after each command instead of inside the step.
+pub const OWNED: [&str; 3] = ["plant", "leg", "telemetry"];
 
 /// Parses `NAME=VALUE` for the FMU's variable NAME.
 pub fn parse(fmu: &Fmu, text: &str) -> Result<(Variable, Value), String> {
@@ -27,7 +28,7 @@ pub fn parse(fmu: &Fmu, text: &str) -> Result<(Variable, Value), String> {
     let (name, value) = (name.trim(), value.trim());
     if OWNED.contains(&name) {
         return Err(format!(
-            "--set {text}: the runner sets `{name}` itself (plant = external, leg = each --leg)"
+            "--set {text}: the runner sets `{name}` itself (plant = external, leg = each --leg, telemetry published by the runner)"
         ));
     }
     let v = fmu

@@ -82,6 +82,8 @@ pub struct LegResult {
     pub rmse: [f64; 3],
     pub rmse_norm: f64,
     pub energy: f64,
+    /// Telemetry samples that could not be published.
+    pub telemetry_failures: u64,
 }
 
 /// Everything `--stats` writes.
@@ -150,6 +152,7 @@ impl Stats {
                 "rmse": l.rmse,
                 "rmse_norm": l.rmse_norm,
                 "energy": l.energy,
+                "telemetry_failures": l.telemetry_failures,
             })).collect::<Vec<_>>(),
             "setup": self.setup,
         })

@@ -528,6 +528,10 @@ fn bad_command_lines_are_clear_errors() {
             "the runner sets `plant` itself",
         ),
         (
+            vec!["--leg", &leg, "--set", "telemetry=false"],
+            "the runner sets `telemetry` itself",
+        ),
+        (
             vec!["--leg", &leg, "--set", "controller=PID"],
             "is not a controller",
         ),

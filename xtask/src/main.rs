@@ -14,7 +14,7 @@ const USAGE: &str = "usage: cargo xtask <command>
 commands:
   test    format check, clippy, every Rust test, then the Python tests
   fmu     build and package target/fmu/QuadLegController.fmu
-  bench   every criterion benchmark, then fmpy's full-run benchmark
+  bench   every criterion benchmark, then fmpy's, the bridge's and the real-time benchmarks
   generate  rewrite the generated contracts: docs/ipc.md's tables, python/quadleg_ipc.py,
           modelDescription/ and docs/parameters.md
   fuzz N  N seeded random FMI call sequences against the FMU, each in its own
@@ -182,8 +182,21 @@ fn bench() -> Result {
         .arg("tests/python/bench_fmpy.py")
         .arg(&fmu)
         .current_dir(root()))?;
+    debian(&[("stress-ng", "stress-ng"), ("cyclictest", "rt-tests")])?;
     run(Command::new(&python)
         .arg("tests/python/bench_bridge.py")
+        .current_dir(root()))?;
+    // The real-time benchmark plots its histograms; only it needs matplotlib.
+    run(Command::new(&python).args([
+        "-m",
+        "pip",
+        "install",
+        "--quiet",
+        "--disable-pip-version-check",
+        "matplotlib==3.11.2",
+    ]))?;
+    run(Command::new(&python)
+        .arg("tests/python/bench_realtime.py")
         .current_dir(root()))
 }
 

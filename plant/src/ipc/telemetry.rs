@@ -131,3 +131,60 @@ impl TelemetryPublisher {
         Ok(())
     }
 }
+
+/// How many outputs [`Telemetry::from_outputs`] takes: the record's f64 fields
+/// after `t`, from `q` to `energy`.
+pub const OUTPUT_VALUES: usize = 29;
+
+/// The FMU outputs a telemetry record holds, in the record's order (`q[1]` …
+/// `energy`): the names of its layout rows after `t`, with `[1]`…`[3]` for
+/// 3-vectors. A host that publishes telemetry for an FMU reads these.
+///
+/// The gains are `Kp`, `Kd` in the FMU (the paper's symbols, which users' models
+/// name) and `kp`, `kd` in the record; `fmu/tests/fmu_abi.rs` checks that every
+/// name is an output of the FMU.
+pub fn fmu_outputs() -> Vec<String> {
+    let rows = super::layout::TELEMETRY.fields;
+    let first = rows
+        .iter()
+        .position(|f| f.name == "q")
+        .expect("the record holds q");
+    let mut names = Vec::with_capacity(OUTPUT_VALUES);
+    for f in &rows[first..] {
+        let name = match f.name {
+            "kp" => "Kp",
+            "kd" => "Kd",
+            other => other,
+        };
+        if f.count == 1 {
+            names.push(name.to_owned());
+        } else {
+            names.extend((1..=f.count).map(|i| format!("{name}[{i}]")));
+        }
+    }
+    names
+}
+
+impl Telemetry {
+    /// A record from the values of [`fmu_outputs`], in that order.
+    pub fn from_outputs(controller: u32, tick: u64, t: f64, v: &[f64; OUTPUT_VALUES]) -> Self {
+        let three = |i: usize| [v[i], v[i + 1], v[i + 2]];
+        Self {
+            controller,
+            tick,
+            t,
+            q: three(0),
+            qd: three(3),
+            p: three(6),
+            p_d: three(9),
+            e: three(12),
+            tau: three(15),
+            kp: three(18),
+            kd: three(21),
+            rmse: three(24),
+            rmse_norm: v[27],
+            energy: v[28],
+            ..Self::default()
+        }
+    }
+}
