@@ -8,13 +8,13 @@
 //! machine without it.
 
 use std::cell::RefCell;
+use std::collections::VecDeque;
 use std::ffi::{CStr, CString, c_char, c_int, c_void};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use fmi_schema::fmi2::{Causality, Fmi2ModelDescription, ScalarVariable, ScalarVariableElement};
 use quadleg_fmi::ffi::{
-    CallbackFunctions, Component, ComponentEnvironment, FmiString, Status, ValueReference,
-    callbacks_with,
+    CallbackFunctions, Component, ComponentEnvironment, FmiString, ValueReference, callbacks_with,
 };
 
 type Instantiate = unsafe extern "C" fn(
@@ -79,9 +79,10 @@ pub struct Fmu {
     pub variables: Vec<Variable>,
     resources: CString,
     functions: Functions,
-    /// Kept loaded while the functions above are in use.
+    /// Kept loaded while the functions above are in use; dropped before `_dir`.
     _library: libloading::Library,
-    dir: PathBuf,
+    /// The unpacked archive (mode 0700, a random name), removed on drop.
+    _dir: tempfile::TempDir,
 }
 
 fn kind(v: &ScalarVariable) -> Kind {
@@ -126,19 +127,15 @@ fn unpack(archive: &Path, dir: &Path) -> Result<(), String> {
 impl Fmu {
     /// Unpacks and loads the co-simulation FMU at `archive`.
     pub fn load(archive: &Path) -> Result<Self, String> {
-        let dir = std::env::temp_dir().join(format!("quadleg-run-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-        match Self::load_into(archive, &dir) {
-            Ok(fmu) => Ok(fmu),
-            Err(e) => {
-                let _ = std::fs::remove_dir_all(&dir);
-                Err(e)
-            }
-        }
+        let dir = tempfile::Builder::new()
+            .prefix("quadleg-run-")
+            .tempdir()
+            .map_err(|e| format!("cannot make a directory to unpack the FMU into: {e}"))?;
+        Self::load_into(archive, dir)
     }
 
-    fn load_into(archive: &Path, dir: &Path) -> Result<Self, String> {
+    fn load_into(archive: &Path, tmp: tempfile::TempDir) -> Result<Self, String> {
+        let dir = tmp.path();
         unpack(archive, dir)?;
         let xml = std::fs::read_to_string(dir.join("modelDescription.xml"))
             .map_err(|e| format!("{}: no modelDescription.xml: {e}", archive.display()))?;
@@ -173,7 +170,7 @@ impl Fmu {
             resources,
             functions,
             _library: library,
-            dir: dir.to_path_buf(),
+            _dir: tmp,
         })
     }
 
@@ -182,12 +179,6 @@ impl Fmu {
             .iter()
             .find(|v| v.name == name)
             .ok_or_else(|| format!("the FMU has no variable `{name}`"))
-    }
-}
-
-impl Drop for Fmu {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.dir);
     }
 }
 
@@ -216,14 +207,20 @@ fn resolve(lib: &libloading::Library, so: &Path) -> Result<Functions, String> {
     })
 }
 
-/// The messages an instance logged, for the error that names why a call failed.
+/// The last messages an instance logged, for the error that names why a call failed.
 #[derive(Default)]
-struct Messages(RefCell<Vec<String>>);
+struct Messages(RefCell<VecDeque<String>>);
 
+/// How many of an instance's messages are kept.
+const KEPT_MESSAGES: usize = 8;
+
+/// The FMU's logger. The status is taken as an `int`, so a value outside FMI's
+/// range from a third-party FMU is a word in the message, not undefined behaviour.
+/// Variadic arguments are not read: a message's `%` directives print as written.
 unsafe extern "C" fn log_message(
     env: ComponentEnvironment,
     _name: FmiString,
-    status: Status,
+    status: c_int,
     category: FmiString,
     message: FmiString,
 ) {
@@ -239,13 +236,19 @@ unsafe extern "C" fn log_message(
     // `Slave::new`); the runner calls each instance from one thread.
     let messages = unsafe { &*(env as *const Messages) };
     let mut m = messages.0.borrow_mut();
-    if m.len() < 64 {
-        m.push(format!(
-            "[{status:?}] {}: {}",
-            text(category),
-            text(message)
-        ));
+    if m.len() == KEPT_MESSAGES {
+        m.pop_front();
     }
+    let status = match status {
+        0 => "OK",
+        1 => "Warning",
+        2 => "Discard",
+        3 => "Error",
+        4 => "Fatal",
+        5 => "Pending",
+        _ => "invalid status",
+    };
+    m.push_back(format!("[{status}] {}: {}", text(category), text(message)));
 }
 
 /// One co-simulation instance, freed on drop.
@@ -260,7 +263,15 @@ impl<'a> Slave<'a> {
     pub fn new(fmu: &'a Fmu, name: &str) -> Result<Self, String> {
         let messages = Box::<Messages>::default();
         let env = &*messages as *const Messages as *mut c_void;
-        let mut callbacks = callbacks_with(log_message, env);
+        // SAFETY: `Status` is a `#[repr(C)]` int-sized enum, so a logger taking a
+        // `c_int` in its place has the same ABI as the generic layer's `FixedLogger`.
+        let logger = unsafe {
+            std::mem::transmute::<
+                unsafe extern "C" fn(ComponentEnvironment, FmiString, c_int, FmiString, FmiString),
+                quadleg_fmi::ffi::FixedLogger,
+            >(log_message)
+        };
+        let mut callbacks = callbacks_with(logger, env);
         // Memory functions, which FMI 2.0 requires of a host.
         callbacks.allocate_memory = Some(calloc);
         callbacks.free_memory = Some(free);
@@ -298,7 +309,7 @@ impl<'a> Slave<'a> {
         if m.is_empty() {
             String::new()
         } else {
-            format!(": {}", m.join("; "))
+            format!(": {}", Vec::from(m.clone()).join("; "))
         }
     }
 

@@ -6,11 +6,9 @@ use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
 use quadleg_fmi::ffi::ValueReference;
 use quadleg_plant::ipc::Telemetry;
-use quadleg_plant::ipc::names::{LegName, Services};
-use quadleg_plant::ipc::node::service_name;
-use quadleg_plant::ipc::realtime::{COMMAND_BUFFER, STATE_BUFFER};
+use quadleg_plant::ipc::names::LegName;
+use quadleg_plant::ipc::realtime::RealTimeServices;
 use quadleg_plant::ipc::rt::now_ns;
-use quadleg_plant::ipc::server::MAX_NODES;
 use quadleg_plant::ipc::telemetry::{OUTPUT_VALUES, TelemetryPublisher, fmu_outputs};
 use quadleg_plant::ipc::{JointCommand, JointState, REALTIME_VERSION, command_flags};
 
@@ -88,40 +86,31 @@ impl<'a> Leg<'a> {
     pub fn new(node: &Node<S>, name: LegName, slave: Slave<'a>, vrs: &Vrs) -> Result<Self, String> {
         let controller = slave.get_integer(vrs.controller)? as u32;
         let telemetry = TelemetryPublisher::new(&name)?;
-        let names = Services::of(&name);
+        let services = RealTimeServices::open(node, &name)?;
+        let names = &services.names;
         let err = |what: &str, service: &str, e: &dyn core::fmt::Debug| {
             format!("leg `{name}`: {what} {service}: {e:?}")
         };
-        let states = node
-            .service_builder(&service_name(&names.rt_state)?)
-            .publish_subscribe::<JointState>()
-            .max_nodes(MAX_NODES)
-            .max_subscribers(MAX_NODES)
-            .subscriber_max_buffer_size(STATE_BUFFER)
-            .open_or_create()
-            .map_err(|e| err("cannot open", &names.rt_state, &e))?
+        let states = services
+            .states
             .subscriber_builder()
             .buffer_size(2)
             .create()
             .map_err(|e| err("cannot subscribe to", &names.rt_state, &e))?;
-        let commands = node
-            .service_builder(&service_name(&names.rt_command)?)
-            .publish_subscribe::<JointCommand>()
-            .max_nodes(MAX_NODES)
-            .max_publishers(MAX_NODES)
-            .subscriber_max_buffer_size(COMMAND_BUFFER)
-            .open_or_create()
-            .map_err(|e| err("cannot open", &names.rt_command, &e))?
+        let commands = services
+            .commands
             .publisher_builder()
             .backpressure_strategy(BackpressureStrategy::DiscardData)
             .create()
             .map_err(|e| err("cannot publish on", &names.rt_command, &e))?;
-        let wake = node
-            .service_builder(&service_name(&names.rt_wake)?)
-            .event()
-            .max_nodes(MAX_NODES)
-            .open_or_create()
-            .map_err(|e| err("cannot open", &names.rt_wake, &e))?
+        if services.commands.dynamic_config().number_of_publishers() > 1 {
+            return Err(format!(
+                "leg `{name}`: another controller already sends commands on {}",
+                names.rt_command
+            ));
+        }
+        let wake = services
+            .wake
             .listener_builder()
             .create()
             .map_err(|e| err("cannot listen on", &names.rt_wake, &e))?;

@@ -42,12 +42,6 @@ fn default_fmu() -> PathBuf {
         .unwrap_or_else(|| Path::new("target/fmu").join(name))
 }
 
-/// Everything a finished (or failed) run leaves.
-struct Outcome {
-    stats: Stats,
-    error: Option<String>,
-}
-
 pub fn run(cli: &Cli, stop: &AtomicBool) -> Result<(), String> {
     node::quiet_logs();
     let names = leg_names(cli)?;
@@ -82,29 +76,33 @@ pub fn run(cli: &Cli, stop: &AtomicBool) -> Result<(), String> {
         (period_fmu, t_f) = (v[0], v[1]);
         legs.push(Leg::new(&node, name, slave, &vrs)?);
     }
-    let setup = realtime_setup(cli);
-    let outcome = drive(cli, stop, &mut legs, &vrs, period_fmu, t_f, setup);
+    let mut stats = Stats {
+        setup: realtime_setup(cli),
+        ..Stats::default()
+    };
+    // A failed run still reports what it measured, and sends the safe command.
+    let error = run_loop(cli, stop, &mut legs, &vrs, period_fmu, t_f, &mut stats).err();
     for leg in &legs {
-        leg.send_safe();
+        // A plant that never got a command stays WAITING for the next runner.
+        if leg.stepped.is_some() {
+            leg.send_safe();
+        }
     }
     if let Some(s) = cli.test_hang_on_stop {
         std::thread::sleep(Duration::from_secs(s));
     }
-    let mut stats = outcome.stats;
     finish(&mut legs, &vrs, &mut stats);
-    if let Some(path) = &cli.trace {
-        write_trace(path, &legs)?;
-    }
+    let traced = cli.trace.as_ref().map_or(Ok(()), |p| write_trace(p, &legs));
     drop(legs);
     eprint!("{}", stats.table());
     if let Some(path) = &cli.stats {
         let text = serde_json::to_string_pretty(&stats.json()).map_err(|e| e.to_string())?;
         std::fs::write(path, text + "\n").map_err(|e| format!("{}: {e}", path.display()))?;
     }
-    if let Some(e) = outcome.error {
+    if let Some(e) = error {
         return Err(e);
     }
-    Ok(())
+    traced
 }
 
 fn leg_names(cli: &Cli) -> Result<Vec<LegName>, String> {
@@ -203,6 +201,12 @@ fn first_states(
             std::thread::sleep(Duration::from_millis(1));
         }
         let s = leg.latest.expect("received");
+        if s.k != 0 || s.status & state_status::WAITING == 0 {
+            return Err(format!(
+                "the plant of leg `{}` has already run (its clock is at k = {}): a plant serves one run; restart `quadleg-plant --real-time`",
+                leg.name, s.k
+            ));
+        }
         let fmu_ns = (period_fmu * 1e9).round() as u64;
         if s.period_ns != fmu_ns {
             return Err(format!(
@@ -212,25 +216,17 @@ fn first_states(
             ));
         }
     }
-    Ok(legs[0].latest.expect("received"))
-}
-
-#[allow(clippy::too_many_arguments)]
-fn drive(
-    cli: &Cli,
-    stop: &AtomicBool,
-    legs: &mut [Leg],
-    vrs: &Vrs,
-    period: f64,
-    t_f: f64,
-    setup: serde_json::Value,
-) -> Outcome {
-    let mut stats = Stats {
-        setup,
-        ..Stats::default()
-    };
-    let error = run_loop(cli, stop, legs, vrs, period, t_f, &mut stats).err();
-    Outcome { stats, error }
+    let clock = legs[0].latest.expect("received");
+    for leg in &legs[1..] {
+        let s = leg.latest.expect("received");
+        if s.period_start_ns.abs_diff(clock.period_start_ns) % clock.period_ns != 0 {
+            return Err(format!(
+                "leg `{}` is served on another clock than leg `{}`: serve every leg of one runner from one `quadleg-plant --real-time`",
+                leg.name, legs[0].name
+            ));
+        }
+    }
+    Ok(clock)
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -252,17 +248,23 @@ fn run_loop(
     }
     let last_k = (duration / period).round() as u64;
     let (period_ns, deadline_ns) = (clock.period_ns, clock.deadline_ns);
-    let spin_ns = cli.spin_us * 1000;
+    let spin_ns = cli.spin_us.saturating_mul(1000);
+    if spin_ns >= period_ns {
+        return Err(format!(
+            "--spin-us {}: use less than the period ({} µs)",
+            cli.spin_us,
+            period_ns / 1000
+        ));
+    }
     let timeout_ns = (cli.plant_timeout.max(0.0) * 1e9) as u64;
     for leg in legs.iter_mut() {
-        leg.trace.reserve(if cli.trace.is_some() {
-            last_k as usize + 2
-        } else {
-            0
-        });
+        // Room for a few minutes up front; a longer trace grows as it goes.
+        if cli.trace.is_some() {
+            leg.trace.reserve((last_k as usize + 2).min(1 << 18));
+        }
     }
     let mut next_start = clock.period_start_ns + period_ns;
-    let mut last_fresh = now_ns();
+    let mut last_fresh = vec![now_ns(); legs.len()];
     let mut done = vec![false; legs.len()];
     while !stop.load(Ordering::Relaxed) && !done.iter().all(|d| *d) {
         // Wake for the period that starts at next_start.
@@ -305,7 +307,7 @@ fn run_loop(
                 }
             };
             let Some(state) = state else { continue };
-            last_fresh = now_ns();
+            last_fresh[i] = now_ns();
             if cli.wake == Wake::Event && i == 0 {
                 stats.wake.record(woke.saturating_sub(state.stamp_ns));
             }
@@ -333,12 +335,14 @@ fn run_loop(
             }
             pending[i] = Some(state);
             if state.k >= last_k {
-                // t_f: the step above only observed the final state.
+                // t_f: the step above only observed the final state; the leg is
+                // done and goes to its safe action at once.
                 done[i] = true;
+                leg.send_safe();
                 continue;
             }
             if cli.test_delay_ticks.contains(&state.k) {
-                sleep_until(now_ns() + cli.test_delay_us * 1000);
+                sleep_until(now_ns() + cli.test_delay_us.saturating_mul(1000));
             }
             let sent = leg.send(&state, tau, 0)?;
             stats.command.record(sent.saturating_sub(state.stamp_ns));
@@ -357,20 +361,17 @@ fn run_loop(
             stats.ticks += 1;
             next_start = s + period_ns;
         } else {
-            if now_ns().saturating_sub(last_fresh) > timeout_ns {
-                let which: Vec<&str> = legs
-                    .iter()
-                    .zip(&done)
-                    .filter(|(_, d)| !**d)
-                    .map(|(l, _)| l.name.as_str())
-                    .collect();
-                return Err(format!(
-                    "no state from the plant of leg `{}` for {} s: the plant stopped or stalled; stopping",
-                    which.join("`, `"),
-                    cli.plant_timeout
-                ));
-            }
             next_start += period_ns;
+        }
+        // Every leg's plant must keep sending, not just one of them.
+        let now = now_ns();
+        if let Some(i) =
+            (0..legs.len()).find(|&i| !done[i] && now.saturating_sub(last_fresh[i]) > timeout_ns)
+        {
+            return Err(format!(
+                "no state from the plant of leg `{}` for {} s: the plant stopped or stalled; stopping",
+                legs[i].name, cli.plant_timeout
+            ));
         }
     }
     Ok(())

@@ -15,10 +15,9 @@ use std::time::{Duration, Instant};
 
 use iceoryx2::prelude::*;
 use quadleg_core::{ClosedLoop, Config, ControllerKind};
-use quadleg_plant::ipc::names::{LegName, Services};
-use quadleg_plant::ipc::node::{Role, node, service_name};
-use quadleg_plant::ipc::realtime::{DEFAULT_DAMPING, STATE_BUFFER};
-use quadleg_plant::ipc::server::MAX_NODES;
+use quadleg_plant::ipc::names::LegName;
+use quadleg_plant::ipc::node::{Role, node};
+use quadleg_plant::ipc::realtime::{DEFAULT_DAMPING, RealTimeServices, STATE_BUFFER};
 use quadleg_plant::ipc::{JointState, state_status};
 use quadleg_testkit::process::{PlantProcess, sibling_binary, unique_leg};
 
@@ -88,15 +87,9 @@ impl Watch {
         let (ready_tx, ready_rx) = std::sync::mpsc::channel();
         let thread = std::thread::spawn(move || {
             let node = node::<ipc::Service>(&format!("watch-{leg}"), Role::Guest).unwrap();
-            let names = Services::of(&LegName::new(&leg).unwrap());
-            let sub = node
-                .service_builder(&service_name(&names.rt_state).unwrap())
-                .publish_subscribe::<JointState>()
-                .max_nodes(MAX_NODES)
-                .max_subscribers(MAX_NODES)
-                .subscriber_max_buffer_size(STATE_BUFFER)
-                .open_or_create()
+            let sub = RealTimeServices::open(&node, &LegName::new(&leg).unwrap())
                 .unwrap()
+                .states
                 .subscriber_builder()
                 .buffer_size(STATE_BUFFER)
                 .create()
@@ -431,7 +424,18 @@ fn sigterm_stops_cleanly_and_a_second_signal_exits_at_once() {
         "the safe command arrived"
     );
 
+    // A plant serves one run: the next runner is refused, and says why.
+    let o = runner(&[&leg], &["--duration", "1"]).output().unwrap();
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("a plant serves one run; restart"),
+        "{}",
+        stderr(&o)
+    );
+
     // A stop that hangs (test option) ends at the second signal, at once.
+    let leg = unique_leg("sig2");
+    let _plant = plant(&[&leg], &[]);
     let child = runner(&[&leg], &["--duration", "30", "--test-hang-on-stop", "60"])
         .stderr(std::process::Stdio::piped())
         .spawn()
@@ -557,4 +561,39 @@ fn bad_command_lines_are_clear_errors() {
         assert!(!o.status.success(), "{args:?}");
         assert!(err.contains(want), "{args:?}: {err}");
     }
+}
+
+#[test]
+fn a_refused_real_time_option_is_said_once_and_the_run_goes_on() {
+    let leg = unique_leg("refused");
+    let _plant = plant(&[&leg], &[]);
+    let stats = temp("refused.json");
+    // No machine here has a CPU 1000: sched_setaffinity refuses it.
+    let o = runner(
+        &[&leg],
+        &[
+            "--duration",
+            "0.2",
+            "--cpu",
+            "1000",
+            "--stats",
+            stats.to_str().unwrap(),
+        ],
+    )
+    .output()
+    .unwrap();
+    let err = stderr(&o);
+    assert!(o.status.success(), "{err}");
+    assert_eq!(
+        err.matches("CPU 1000 is beyond CPU_SETSIZE").count()
+            + err.matches("CPU affinity 1000 refused").count(),
+        1,
+        "{err}"
+    );
+    assert!(err.contains("running without it"), "{err}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).unwrap();
+    assert_eq!(json["setup"]["refused"].as_array().unwrap().len(), 1);
+    assert!(json["ticks"].as_u64().unwrap() >= 150);
+    let _ = std::fs::remove_file(stats);
 }

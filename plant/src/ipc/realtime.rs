@@ -278,6 +278,51 @@ impl Driver {
     }
 }
 
+/// A leg's three protocol-2 services, opened (or created) with the settings of
+/// `docs/ipc.md`: the plant, the runner and any recorder open them here.
+pub struct RealTimeServices {
+    pub states: iceoryx2::service::port_factory::publish_subscribe::PortFactory<S, JointState, ()>,
+    pub commands:
+        iceoryx2::service::port_factory::publish_subscribe::PortFactory<S, JointCommand, ()>,
+    pub wake: iceoryx2::service::port_factory::event::PortFactory<S>,
+    pub names: Services,
+}
+
+impl RealTimeServices {
+    pub fn open(node: &Node<S>, leg: &LegName) -> Result<Self, String> {
+        let names = Services::of(leg);
+        let err = |name: &str, e: &dyn core::fmt::Debug| format!("cannot open {name}: {e:?}");
+        let states = node
+            .service_builder(&service_name(&names.rt_state)?)
+            .publish_subscribe::<JointState>()
+            .max_nodes(MAX_NODES)
+            .max_subscribers(MAX_NODES)
+            .subscriber_max_buffer_size(STATE_BUFFER)
+            .open_or_create()
+            .map_err(|e| err(&names.rt_state, &e))?;
+        let commands = node
+            .service_builder(&service_name(&names.rt_command)?)
+            .publish_subscribe::<JointCommand>()
+            .max_nodes(MAX_NODES)
+            .max_publishers(MAX_NODES)
+            .subscriber_max_buffer_size(COMMAND_BUFFER)
+            .open_or_create()
+            .map_err(|e| err(&names.rt_command, &e))?;
+        let wake = node
+            .service_builder(&service_name(&names.rt_wake)?)
+            .event()
+            .max_nodes(MAX_NODES)
+            .open_or_create()
+            .map_err(|e| err(&names.rt_wake, &e))?;
+        Ok(Self {
+            states,
+            commands,
+            wake,
+            names,
+        })
+    }
+}
+
 /// One leg's iceoryx2 ports in real-time mode.
 struct RealTimeLeg {
     leg: LegName,
@@ -290,54 +335,34 @@ struct RealTimeLeg {
 
 impl RealTimeLeg {
     fn new(node: &Node<S>, leg: LegName, driver: Driver) -> Result<Self, String> {
-        let names = Services::of(&leg);
-        let err = |what: &'static str, name: &str| {
-            let name = name.to_owned();
-            move |e: &dyn core::fmt::Debug| format!("{what} {name}: {e:?}")
-        };
-        let states = node
-            .service_builder(&service_name(&names.rt_state)?)
-            .publish_subscribe::<JointState>()
-            .max_nodes(MAX_NODES)
-            .max_subscribers(MAX_NODES)
-            .subscriber_max_buffer_size(STATE_BUFFER)
-            .open_or_create()
-            .map_err(|e| err("cannot open", &names.rt_state)(&e))?;
-        if states.dynamic_config().number_of_publishers() > 0 {
+        let services = RealTimeServices::open(node, &leg)?;
+        let names = &services.names;
+        let err =
+            |what: &str, name: &str, e: &dyn core::fmt::Debug| format!("{what} {name}: {e:?}");
+        if services.states.dynamic_config().number_of_publishers() > 0 {
             return Err(format!(
                 "leg `{leg}` is already served by another real-time plant ({} has a publisher)",
                 names.rt_state
             ));
         }
-        let commands = node
-            .service_builder(&service_name(&names.rt_command)?)
-            .publish_subscribe::<JointCommand>()
-            .max_nodes(MAX_NODES)
-            .max_publishers(MAX_NODES)
-            .subscriber_max_buffer_size(COMMAND_BUFFER)
-            .open_or_create()
-            .map_err(|e| err("cannot open", &names.rt_command)(&e))?;
-        let wake = node
-            .service_builder(&service_name(&names.rt_wake)?)
-            .event()
-            .max_nodes(MAX_NODES)
-            .open_or_create()
-            .map_err(|e| err("cannot open", &names.rt_wake)(&e))?
+        let wake = services
+            .wake
             .notifier_builder()
             .create()
-            .map_err(|e| err("cannot notify on", &names.rt_wake)(&e))?;
+            .map_err(|e| err("cannot notify on", &names.rt_wake, &e))?;
+        let (states, commands) = (&services.states, &services.commands);
         Ok(Self {
             wake,
             states: states
                 .publisher_builder()
                 .backpressure_strategy(BackpressureStrategy::DiscardData)
                 .create()
-                .map_err(|e| err("cannot publish on", &names.rt_state)(&e))?,
+                .map_err(|e| err("cannot publish on", &names.rt_state, &e))?,
             commands: commands
                 .subscriber_builder()
                 .buffer_size(COMMAND_BUFFER)
                 .create()
-                .map_err(|e| err("cannot subscribe to", &names.rt_command)(&e))?,
+                .map_err(|e| err("cannot subscribe to", &names.rt_command, &e))?,
             leg,
             driver,
         })
