@@ -179,6 +179,38 @@ fn the_safe_action_is_damping_within_the_limits() {
 }
 
 #[test]
+fn a_late_safe_command_is_still_honoured() {
+    let mut d = driver(Settings::with_period(T));
+    for k in 0..10 {
+        period(&mut d, &[on_time(k, [0.0, 0.5, -0.5])]);
+    }
+    // A SAFE command for period 3, long closed, arrives now: the leg goes safe.
+    let mut safe = command(3, [0.0; 3]);
+    safe.flags = command_flags::SAFE;
+    let late_normal = command(4, [1.0; 3]);
+    period(
+        &mut d,
+        &[Sent {
+            command: late_normal,
+            arrival_ns: 0,
+        }],
+    );
+    assert_eq!(
+        d.state(0, 0).status,
+        state_status::MISSED,
+        "a late ordinary command is a miss"
+    );
+    period(
+        &mut d,
+        &[Sent {
+            command: safe,
+            arrival_ns: 0,
+        }],
+    );
+    assert_eq!(d.state(0, 0).status, state_status::SAFE);
+}
+
+#[test]
 fn torques_beyond_the_limits_are_clipped_and_reported() {
     let mut settings = Settings::with_period(T);
     settings.torque_limit = [1.0, 2.0, 3.0];

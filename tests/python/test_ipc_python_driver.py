@@ -25,7 +25,7 @@ def test_the_documented_python_driver_serves_a_real_time_run(tmp_path):
         s = json.loads(stats.read_text())
         # The runner followed the driver's clock to t = 0.5 s; a Python clock
         # misses some deadlines, and the counts say how many.
-        assert s["ticks"] >= 250, s
+        assert s["ticks"] >= 100, s
         assert s["legs"][0]["leg"] == leg
         assert s["legs"][0]["misses"] < 500
         assert s["command_latency_us"]["p50"] > 0

@@ -194,10 +194,14 @@ impl Driver {
         }
     }
 
-    /// Whether a command may drive the current period: version 2, this period's
-    /// k, a finite torque.
+    /// Whether a command may drive the current period: version 2, a finite torque,
+    /// and this period's k. A SAFE command is taken even when late (its k is an
+    /// earlier period): a request to make the leg safe is never dropped.
     pub fn accepts(&self, c: &JointCommand) -> bool {
-        c.version == REALTIME_VERSION && c.k == self.k && c.tau.iter().all(|x| x.is_finite())
+        let safe = c.flags & command_flags::SAFE != 0;
+        c.version == REALTIME_VERSION
+            && c.tau.iter().all(|x| x.is_finite())
+            && (c.k == self.k || (safe && c.k < self.k))
     }
 
     /// Counts a command that [`Driver::accepts`] refused.
