@@ -291,7 +291,11 @@ fn a_killed_runner_trips_the_watchdog_within_its_window_and_the_leg_is_damped() 
     let leg = unique_leg("wd");
     let _plant = plant(&[&leg], &["--watchdog", "10"]);
     let watch = Watch::new(&leg);
+    // A SIGKILLed runner cannot remove its unpacked FMU: give it a TMPDIR of ours.
+    let tmp = temp("wd-tmp");
+    std::fs::create_dir_all(&tmp).unwrap();
     let mut run = runner(&[&leg], &["--duration", "30"])
+        .env("TMPDIR", &tmp)
         .stderr(std::process::Stdio::null())
         .spawn()
         .unwrap();
@@ -344,6 +348,7 @@ fn a_killed_runner_trips_the_watchdog_within_its_window_and_the_leg_is_damped() 
     }
     let last = after.last().unwrap();
     assert!(last.q.iter().chain(&last.qd).all(|x| x.is_finite()));
+    let _ = std::fs::remove_dir_all(tmp);
 }
 
 #[test]
@@ -441,7 +446,11 @@ fn sigterm_stops_cleanly_and_a_second_signal_exits_at_once() {
     // A stop that hangs (test option) ends at the second signal, at once.
     let leg = unique_leg("sig2");
     let _plant = plant(&[&leg], &[]);
+    // An exit at the second signal skips the runner's cleanup: a TMPDIR of ours.
+    let tmp = temp("sig-tmp");
+    std::fs::create_dir_all(&tmp).unwrap();
     let child = runner(&[&leg], &["--duration", "30", "--test-hang-on-stop", "60"])
+        .env("TMPDIR", &tmp)
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
@@ -455,6 +464,7 @@ fn sigterm_stops_cleanly_and_a_second_signal_exits_at_once() {
     let o = child.wait_with_output().unwrap();
     assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
     assert!(second.elapsed() < Duration::from_secs(5));
+    let _ = std::fs::remove_dir_all(tmp);
 }
 
 #[test]
