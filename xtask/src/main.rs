@@ -117,20 +117,24 @@ fn test() -> Result {
         .env("QUADLEG_RUN", target.join("release").join("quadleg-run")))
 }
 
-/// Builds the `quadleg-plant` and `quadleg-bridge` binaries the Python tests start,
-/// and with `examples` the bridge's load generator for the benchmarks.
+/// Builds the binaries the Python tests start (`quadleg-plant`, `quadleg-bridge`,
+/// `quadleg-run`, `quadleg`), and with `examples` the bridge's load generator for
+/// the benchmarks.
+///
+/// With `--tests` beside `--bins`, dependencies get the same features as in
+/// `cargo test --workspace`, so nothing `cargo test` built is compiled again (a
+/// bins-only build resolves other features and rebuilt zenoh and iceoryx2: 3.5
+/// minutes of a cold CI run).
 fn processes(examples: bool) -> Result {
     let mut cmd = cargo();
     cmd.args([
         "build",
         "--release",
-        "--package",
-        "quadleg-plant",
-        "--package",
-        "quadleg-bridge",
-        "--package",
-        "quadleg-run",
+        "--workspace",
+        "--exclude",
+        "xtask",
         "--bins",
+        "--tests",
     ]);
     if examples {
         cmd.arg("--examples");
