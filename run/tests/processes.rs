@@ -612,3 +612,41 @@ fn a_refused_real_time_option_is_said_once_and_the_run_goes_on() {
     assert!(json["ticks"].as_u64().unwrap() >= 50);
     let _ = std::fs::remove_file(stats);
 }
+
+#[test]
+fn a_second_controller_and_legs_on_two_clocks_are_refused() {
+    // Two plant processes: two clocks, which one runner cannot follow.
+    let (a, b) = (unique_leg("clockA"), unique_leg("clockB"));
+    let _pa = plant(&[&a], &[]);
+    let _pb = plant(&[&b], &[]);
+    let o = runner(&[&a, &b], &["--duration", "0.2"]).output().unwrap();
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains(&format!(
+            "leg `{b}` is served on another clock than leg `{a}`"
+        )),
+        "{}",
+        stderr(&o)
+    );
+
+    // A second runner on a leg that one already drives.
+    let watch = Watch::new(&a);
+    let tmp = temp("second-tmp"); // the first runner is SIGKILLed: its unpacked FMU goes here
+    std::fs::create_dir_all(&tmp).unwrap();
+    let mut first = runner(&[&a], &["--duration", "10"])
+        .env("TMPDIR", &tmp)
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    watch.until(Duration::from_secs(10), |s| s.k > 10);
+    let o = runner(&[&a], &["--duration", "0.2"]).output().unwrap();
+    first.kill().unwrap();
+    first.wait().unwrap();
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("another controller already sends commands"),
+        "{}",
+        stderr(&o)
+    );
+    let _ = std::fs::remove_dir_all(tmp);
+}
