@@ -239,16 +239,25 @@ unsafe extern "C" fn log_message(
     if m.len() == KEPT_MESSAGES {
         m.pop_front();
     }
-    let status = match status {
+    m.push_back(format!(
+        "[{}] {}: {}",
+        status_name(status),
+        text(category),
+        text(message)
+    ));
+}
+
+/// An fmi2Status as FMI names it; any other value is named as invalid.
+fn status_name(status: c_int) -> &'static str {
+    match status {
         0 => "OK",
         1 => "Warning",
         2 => "Discard",
         3 => "Error",
         4 => "Fatal",
         5 => "Pending",
-        _ => "invalid status",
-    };
-    m.push_back(format!("[{status}] {}: {}", text(category), text(message)));
+        _ => "an invalid status",
+    }
 }
 
 /// One co-simulation instance, freed on drop.
@@ -319,14 +328,11 @@ impl<'a> Slave<'a> {
         if status == 0 || status == 1 {
             Ok(())
         } else {
-            let name = match status {
-                2 => "Discard",
-                3 => "Error",
-                4 => "Fatal",
-                5 => "Pending",
-                _ => "an invalid status",
-            };
-            Err(format!("{what} returned {name}{}", self.why()))
+            Err(format!(
+                "{what} returned {}{}",
+                status_name(status),
+                self.why()
+            ))
         }
     }
 
