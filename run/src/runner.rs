@@ -152,28 +152,12 @@ fn instantiate<'a>(
 /// SCHED_FIFO, affinity and locked memory: each refusal is said once, and the
 /// run goes on without it.
 fn realtime_setup(cli: &Cli) -> serde_json::Value {
-    let mut refused = Vec::new();
-    let mut granted = Vec::new();
-    let mut try_ = |what: String, r: Result<(), String>| match r {
-        Ok(()) => granted.push(what),
-        Err(e) => {
-            eprintln!("quadleg-run: warning: {e}; running without it");
-            refused.push(e);
-        }
-    };
-    try_("timer slack 1 ns".into(), rt::tight_timer_slack());
-    if let Some(p) = cli.rt_priority {
-        try_(format!("SCHED_FIFO {p}"), rt::set_fifo(p));
-        try_("mlockall".into(), rt::lock_memory());
-    }
-    if let Some(cpu) = cli.cpu {
-        try_(format!("CPU {cpu}"), rt::pin_to(cpu));
-    }
+    let os = rt::request("quadleg-run", cli.rt_priority, cli.cpu);
     json!({
         "wake": format!("{:?}", cli.wake).to_lowercase(),
         "spin_us": cli.spin_us,
-        "granted": granted,
-        "refused": refused,
+        "granted": os.granted,
+        "refused": os.refused,
     })
 }
 

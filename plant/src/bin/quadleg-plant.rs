@@ -151,22 +151,7 @@ fn serve_realtime(
         .map(|name| Driver::new(&leg, &PlantConfig::default(), q0, settings).map(|d| (name, d)))
         .collect::<Result<Vec<_>, _>>()?;
     // Each refusal is said once; the plant runs on without it.
-    let _ = rt::tight_timer_slack();
-    if let Some(p) = cli.rt_priority
-        && let Err(e) = rt::set_fifo(p)
-    {
-        eprintln!("quadleg-plant: warning: {e}; running without it");
-    }
-    if let Some(cpu) = cli.cpu
-        && let Err(e) = rt::pin_to(cpu)
-    {
-        eprintln!("quadleg-plant: warning: {e}; running without it");
-    }
-    if cli.rt_priority.is_some()
-        && let Err(e) = rt::lock_memory()
-    {
-        eprintln!("quadleg-plant: warning: {e}; running without it");
-    }
+    rt::request("quadleg-plant", cli.rt_priority, cli.cpu);
     let report = realtime::serve(node, drivers, stop, || {
         eprintln!(
             "quadleg-plant: serving {names} in real time: period {} ms, deadline {} ms, watchdog {} periods (pid {}); stop with Ctrl-C",

@@ -113,3 +113,33 @@ pub fn tight_timer_slack() -> Result<(), String> {
         ))
     }
 }
+
+/// What [`request`] got from the OS.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Granted {
+    pub granted: Vec<String>,
+    pub refused: Vec<String>,
+}
+
+/// Asks for a tight timer slack, and for SCHED_FIFO `priority` with locked memory
+/// and CPU `cpu` when given. Each refusal is said once on stderr after `who`, and
+/// the caller runs on without it.
+pub fn request(who: &str, priority: Option<i32>, cpu: Option<usize>) -> Granted {
+    let mut out = Granted::default();
+    let mut try_ = |what: String, r: Result<(), String>| match r {
+        Ok(()) => out.granted.push(what),
+        Err(e) => {
+            eprintln!("{who}: warning: {e}; running without it");
+            out.refused.push(e);
+        }
+    };
+    try_("timer slack 1 ns".into(), tight_timer_slack());
+    if let Some(p) = priority {
+        try_(format!("SCHED_FIFO {p}"), set_fifo(p));
+        try_("mlockall".into(), lock_memory());
+    }
+    if let Some(cpu) = cpu {
+        try_(format!("CPU {cpu}"), pin_to(cpu));
+    }
+    out
+}
