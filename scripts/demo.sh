@@ -4,14 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 python=${PYTHON:-.venv/bin/python}
-pids=()
-cleanup() { for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null || true; done; wait 2>/dev/null || true; }
-trap cleanup EXIT
-
-ready() { # wait until file $1 contains $2
-  for _ in $(seq 100); do grep -q "$2" "$1" 2>/dev/null && return 0; sleep 0.1; done
-  echo "demo: $1 never said '$2'" >&2; cat "$1" >&2; return 1
-}
+source scripts/lib.sh
 logs=$(mktemp -d)
 target/release/quadleg-plant --leg leg0 2>"$logs/plant" & pids+=($!)
 ready "$logs/plant" serving

@@ -14,14 +14,7 @@ cd "$(dirname "$0")/.."
 python=${PYTHON:-.venv/bin/python}
 n=${1:-1}
 shift || true
-pids=()
-cleanup() { for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null || true; done; wait 2>/dev/null || true; }
-trap cleanup EXIT
-
-ready() { # wait until file $1 contains $2
-  for _ in $(seq 100); do grep -q "$2" "$1" 2>/dev/null && return 0; sleep 0.1; done
-  echo "realtime: $1 never said '$2'" >&2; cat "$1" >&2; return 1
-}
+source scripts/lib.sh
 legs=()
 for i in $(seq 0 $((n - 1))); do legs+=(--leg "leg$i"); done
 logs=$(mktemp -d)
