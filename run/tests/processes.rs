@@ -277,10 +277,21 @@ fn late_commands_are_counted_the_last_command_is_held_and_the_run_goes_on() {
     }
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).unwrap();
-    assert!(missed >= 3);
+    // The trace may lack the pairs around a delayed tick (the runner skipped a
+    // state); the plant's own states have them all.
+    let seen = states
+        .iter()
+        .filter(|s| s.k <= 301 && s.status & state_status::MISSED != 0)
+        .count() as u64;
+    assert!(seen >= 3, "the three delayed ticks, at least");
+    let counted = json["legs"][0]["misses"].as_u64().unwrap();
     assert!(
-        json["legs"][0]["misses"].as_u64().unwrap() >= missed,
+        counted >= missed,
         "the plant counts every miss the trace shows"
+    );
+    assert!(
+        counted >= seen,
+        "and every miss its states show up to tick 301"
     );
     let _ = std::fs::remove_file(stats);
     let _ = std::fs::remove_file(tr);
