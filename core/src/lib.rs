@@ -6,6 +6,7 @@
 pub mod config;
 pub mod control;
 mod error;
+pub mod fmu;
 pub mod metrics;
 pub mod path;
 pub mod port;

@@ -1,0 +1,42 @@
+//! `quadleg-plant-fmu-files --out DIR`: writes QuadLegPlant's generated files into
+//! DIR — `modelDescription.xml` and `documentation/index.html` — for `cargo xtask
+//! fmu`.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let mut args = std::env::args().skip(1);
+    let out = match (args.next().as_deref(), args.next(), args.next()) {
+        (Some("--out"), Some(dir), None) => PathBuf::from(dir),
+        _ => {
+            eprintln!("usage: quadleg-plant-fmu-files --out DIR");
+            return ExitCode::FAILURE;
+        }
+    };
+    let files = [
+        (
+            "modelDescription.xml",
+            quadleg_plant_fmu::model_description(),
+        ),
+        (
+            "documentation/index.html",
+            quadleg_plant_fmu::docs::index_html(),
+        ),
+    ];
+    for (name, text) in files {
+        let path = out.join(name);
+        let written = path
+            .parent()
+            .map_or(Ok(()), std::fs::create_dir_all)
+            .and_then(|()| std::fs::write(&path, text));
+        if let Err(e) = written {
+            eprintln!(
+                "quadleg-plant-fmu-files: cannot write {}: {e}",
+                path.display()
+            );
+            return ExitCode::FAILURE;
+        }
+    }
+    ExitCode::SUCCESS
+}
