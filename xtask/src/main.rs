@@ -3,9 +3,11 @@
 
 use std::env;
 use std::fs;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
+
+mod package;
+mod ssp;
 
 type Result<T = ()> = std::result::Result<T, String>;
 
@@ -13,7 +15,8 @@ const USAGE: &str = "usage: cargo xtask <command>
 
 commands:
   test    format check, clippy, every Rust test, then the Python tests
-  fmu     build and package target/fmu/QuadLegController.fmu
+  fmu     build and package target/fmu/: QuadLegController.fmu, QuadLegPlant.fmu,
+          QuadLegSystem.ssp
   bench   every criterion benchmark, then fmpy's, the bridge's and the real-time benchmarks
   generate  rewrite the generated contracts: docs/ipc.md's tables, python/quadleg_ipc.py,
           modelDescription/ and docs/parameters.md
@@ -265,87 +268,13 @@ fn refresh(path: &Path, text: &str) -> Result {
     Ok(())
 }
 
-/// The most the shipped FMU library may weigh.
-const MAX_SO_BYTES: usize = 4 * 1024 * 1024;
-
-/// The FMU's name: modelIdentifier, binary name and archive name.
-const MODEL_IDENTIFIER: &str = "QuadLegController";
-
-/// Builds the cdylib and the generator, regenerates `modelDescription/`, and zips
-/// `target/fmu/QuadLegController.fmu`.
+/// Builds both FMUs' cdylibs and generators, regenerates `modelDescription/`, and
+/// writes `target/fmu/QuadLegController.fmu`, `target/fmu/QuadLegPlant.fmu` and
+/// `target/fmu/QuadLegSystem.ssp`. Returns the controller's path.
 fn fmu() -> Result<PathBuf> {
-    let root = root();
-    // The FMU and its file generator only: the study is another crate.
-    run(cargo().args([
-        "build",
-        "--release",
-        "--package",
-        "quadleg-fmu",
-        "--lib",
-        "--bin",
-        "quadleg-fmu-files",
-    ]))?;
-    let target = env::var_os("CARGO_TARGET_DIR").map_or_else(|| root.join("target"), PathBuf::from);
-    let release = target.join("release");
-    let staging = target.join("fmu").join("staging");
-    let _ = fs::remove_dir_all(&staging);
-    run(Command::new(release.join("quadleg-fmu-files"))
-        .arg("--out")
-        .arg(&staging))?;
-
-    // The shipped model description and the parameter table are generated; keep
-    // the tracked copies current.
-    let generated =
-        fs::read_to_string(staging.join("modelDescription.xml")).map_err(|e| e.to_string())?;
-    refresh(
-        &root.join("modelDescription/modelDescription.xml"),
-        &generated,
-    )?;
-    let parameters =
-        fs::read_to_string(staging.join("parameters.md")).map_err(|e| e.to_string())?;
-    refresh(&root.join("docs/parameters.md"), &parameters)?;
-
-    // Ship the library stripped: the debug sections are most of its size, and a
-    // host needs only the dynamic symbol table.
-    let built = release.join("libquadleg.so");
-    if !built.is_file() {
-        return Err(format!(
-            "the FMU library was not built: {}",
-            built.display()
-        ));
-    }
-    debian(&[("strip", "binutils")])?;
-    let stripped = staging.join("QuadLegController.so");
-    run(Command::new("strip")
-        .arg("--strip-all")
-        .arg("-o")
-        .arg(&stripped)
-        .arg(&built))?;
-    let so = fs::read(&stripped).map_err(|e| e.to_string())?;
-    if so.len() > MAX_SO_BYTES {
-        return Err(format!(
-            "the stripped FMU library has {} bytes, more than the {MAX_SO_BYTES} it may ship with",
-            so.len()
-        ));
-    }
-    let out = target.join("fmu").join(format!("{MODEL_IDENTIFIER}.fmu"));
-    let partial = out.with_extension("fmu.partial");
-    let file = fs::File::create(&partial).map_err(|e| format!("{}: {e}", partial.display()))?;
-    let mut zip = zip::ZipWriter::new(file);
-    let options = zip::write::SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated);
-    let docs = fs::read(staging.join("documentation/index.html")).map_err(|e| e.to_string())?;
-    let entries: [(String, &[u8]); 3] = [
-        ("modelDescription.xml".into(), generated.as_bytes()),
-        (format!("binaries/linux64/{MODEL_IDENTIFIER}.so"), &so),
-        ("documentation/index.html".into(), &docs),
-    ];
-    for (name, bytes) in entries {
-        zip.start_file(name.as_str(), options)
-            .map_err(|e| e.to_string())?;
-        zip.write_all(bytes).map_err(|e| e.to_string())?;
-    }
-    zip.finish().map_err(|e| e.to_string())?;
-    fs::rename(&partial, &out).map_err(|e| e.to_string())?;
+    let built = package::build_all(&root())?;
+    let controller = built.first().expect("the controller is built first");
+    let out = controller.fmu.clone();
+    ssp::write(&root(), &built)?;
     Ok(out)
 }

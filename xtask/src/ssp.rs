@@ -1,0 +1,383 @@
+//! `target/fmu/QuadLegSystem.ssp`: the controller FMU and the plant FMU wired as
+//! one system (SSP 1.0, the Modelica Association's System Structure and
+//! Parameterization), with every parameter's nominal value bound in the SSD.
+//!
+//! The SSD is written from typed structs; the parameters and the connectors'
+//! types come from the two generated model descriptions, so the SSD cannot
+//! disagree with the FMUs it packages.
+
+use std::collections::BTreeMap;
+use std::fs;
+use std::path::Path;
+
+use quadleg_fmi::xml::{Element, ModelDescription};
+use serde::Serialize;
+
+use crate::Result;
+use crate::package::{Built, target_dir, zip};
+
+/// The system's name, and the archive's.
+const NAME: &str = "QuadLegSystem";
+/// The components' names in the SSD.
+const CONTROLLER: &str = "controller";
+const PLANT: &str = "plant";
+
+/// (from component, from variable, to component, to variable), per joint.
+fn connections() -> Vec<(&'static str, String, &'static str, String)> {
+    (1..=3)
+        .flat_map(|i| {
+            [
+                (PLANT, format!("q[{i}]"), CONTROLLER, format!("q_meas[{i}]")),
+                (
+                    PLANT,
+                    format!("qd[{i}]"),
+                    CONTROLLER,
+                    format!("qd_meas[{i}]"),
+                ),
+                (CONTROLLER, format!("tau[{i}]"), PLANT, format!("tau[{i}]")),
+            ]
+        })
+        .collect()
+}
+
+/// Values the system sets beyond the FMUs' own start values: the controller
+/// measures the plant FMU instead of running its embedded one.
+const OVERRIDES: [(&str, &str, &str); 1] = [(CONTROLLER, "plant", "external")];
+
+#[derive(Serialize)]
+#[serde(rename = "ssd:SystemStructureDescription")]
+struct Ssd {
+    #[serde(rename = "@xmlns:ssd")]
+    ssd: &'static str,
+    #[serde(rename = "@xmlns:ssc")]
+    ssc: &'static str,
+    #[serde(rename = "@xmlns:ssv")]
+    ssv: &'static str,
+    #[serde(rename = "@version")]
+    version: &'static str,
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "ssd:System")]
+    system: System,
+    #[serde(rename = "ssd:DefaultExperiment")]
+    default_experiment: Experiment,
+}
+
+#[derive(Serialize)]
+struct System {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "ssd:Elements")]
+    elements: Elements,
+    #[serde(rename = "ssd:Connections")]
+    connections: Connections,
+}
+
+#[derive(Serialize)]
+struct Elements {
+    #[serde(rename = "ssd:Component")]
+    components: Vec<Component>,
+}
+
+#[derive(Serialize)]
+struct Component {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "@type")]
+    kind: &'static str,
+    #[serde(rename = "@source")]
+    source: String,
+    #[serde(rename = "ssd:Connectors")]
+    connectors: Connectors,
+    #[serde(rename = "ssd:ParameterBindings")]
+    bindings: Bindings,
+}
+
+#[derive(Serialize)]
+struct Connectors {
+    #[serde(rename = "ssd:Connector")]
+    connectors: Vec<Connector>,
+}
+
+#[derive(Serialize)]
+struct Connector {
+    #[serde(rename = "@name")]
+    name: String,
+    #[serde(rename = "@kind")]
+    kind: &'static str,
+    #[serde(rename = "$value")]
+    ty: ConnectorType,
+}
+
+#[derive(Serialize)]
+enum ConnectorType {
+    #[serde(rename = "ssc:Real")]
+    Real {
+        #[serde(rename = "@unit", skip_serializing_if = "Option::is_none")]
+        unit: Option<String>,
+    },
+}
+
+#[derive(Serialize)]
+struct Bindings {
+    #[serde(rename = "ssd:ParameterBinding")]
+    binding: Binding,
+}
+
+#[derive(Serialize)]
+struct Binding {
+    #[serde(rename = "ssd:ParameterValues")]
+    values: ParameterValues,
+}
+
+#[derive(Serialize)]
+struct ParameterValues {
+    #[serde(rename = "ssv:ParameterSet")]
+    set: ParameterSet,
+}
+
+#[derive(Serialize)]
+struct ParameterSet {
+    #[serde(rename = "@version")]
+    version: &'static str,
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "ssv:Parameters")]
+    parameters: Parameters,
+}
+
+#[derive(Serialize)]
+struct Parameters {
+    #[serde(rename = "ssv:Parameter")]
+    parameters: Vec<Parameter>,
+}
+
+#[derive(Serialize)]
+struct Parameter {
+    #[serde(rename = "@name")]
+    name: String,
+    #[serde(rename = "$value")]
+    value: ParameterValue,
+}
+
+#[derive(Serialize)]
+enum ParameterValue {
+    #[serde(rename = "ssv:Real")]
+    Real {
+        #[serde(rename = "@value")]
+        value: f64,
+    },
+    #[serde(rename = "ssv:Integer")]
+    Integer {
+        #[serde(rename = "@value")]
+        value: i32,
+    },
+    #[serde(rename = "ssv:Boolean")]
+    Boolean {
+        #[serde(rename = "@value")]
+        value: bool,
+    },
+    #[serde(rename = "ssv:String")]
+    String {
+        #[serde(rename = "@value")]
+        value: String,
+    },
+    #[serde(rename = "ssv:Enumeration")]
+    Enumeration {
+        #[serde(rename = "@value")]
+        value: String,
+    },
+}
+
+#[derive(Serialize)]
+struct Connections {
+    #[serde(rename = "ssd:Connection")]
+    connections: Vec<Connection>,
+}
+
+#[derive(Serialize)]
+struct Connection {
+    #[serde(rename = "@startElement")]
+    start_element: &'static str,
+    #[serde(rename = "@startConnector")]
+    start_connector: String,
+    #[serde(rename = "@endElement")]
+    end_element: &'static str,
+    #[serde(rename = "@endConnector")]
+    end_connector: String,
+}
+
+#[derive(Serialize)]
+struct Experiment {
+    #[serde(rename = "@startTime")]
+    start_time: f64,
+    #[serde(rename = "@stopTime")]
+    stop_time: f64,
+}
+
+/// The nominal value of every parameter of `md`, its start value, with the
+/// system's overrides for `component`.
+fn nominal_parameters(component: &str, md: &ModelDescription) -> Result<Vec<Parameter>> {
+    let items: BTreeMap<(&str, i32), &str> = md
+        .type_definitions
+        .types
+        .iter()
+        .flat_map(|t| {
+            t.enumeration
+                .items
+                .iter()
+                .map(move |i| ((t.name.as_str(), i.value), i.name.as_str()))
+        })
+        .collect();
+    let mut out = Vec::new();
+    for v in &md.model_variables.variables {
+        if v.causality != "parameter" {
+            continue;
+        }
+        let value = match &v.element {
+            Element::Real { start: Some(x), .. } => ParameterValue::Real { value: *x },
+            Element::Integer { start: Some(x), .. } => ParameterValue::Integer { value: *x },
+            Element::Boolean { start: Some(b) } => ParameterValue::Boolean { value: *b },
+            Element::String { start: Some(s) } => ParameterValue::String { value: s.clone() },
+            Element::Enumeration {
+                declared_type,
+                start: Some(x),
+            } => ParameterValue::Enumeration {
+                value: items
+                    .get(&(declared_type.as_str(), *x))
+                    .ok_or_else(|| format!("{}: no item {x} in {declared_type}", v.name))?
+                    .to_string(),
+            },
+            _ => return Err(format!("parameter {} has no start value", v.name)),
+        };
+        let value = match OVERRIDES
+            .iter()
+            .find(|(c, name, _)| *c == component && *name == v.name)
+        {
+            Some((_, _, item)) => ParameterValue::Enumeration {
+                value: (*item).to_owned(),
+            },
+            None => value,
+        };
+        out.push(Parameter {
+            name: v.name.clone(),
+            value,
+        });
+    }
+    Ok(out)
+}
+
+/// The component for one FMU: the connectors the system wires and its parameters.
+fn component(name: &'static str, built: &Built) -> Result<Component> {
+    let md = quadleg_fmi::xml::parse(&built.description)?;
+    let mut connectors = Vec::new();
+    for (from, out, to, input) in connections() {
+        let (variable, kind) = match (from == name, to == name) {
+            (true, _) => (out, "output"),
+            (_, true) => (input, "input"),
+            _ => continue,
+        };
+        let v = md
+            .model_variables
+            .variables
+            .iter()
+            .find(|v| v.name == variable)
+            .ok_or_else(|| format!("{name} has no variable {variable}"))?;
+        let Element::Real { unit, .. } = &v.element else {
+            return Err(format!("{name}.{variable} is not a Real"));
+        };
+        connectors.push(Connector {
+            name: variable,
+            kind,
+            ty: ConnectorType::Real { unit: unit.clone() },
+        });
+    }
+    Ok(Component {
+        name,
+        kind: "application/x-fmu-sharedlibrary",
+        source: format!("resources/{}.fmu", built.spec.identifier),
+        connectors: Connectors { connectors },
+        bindings: Bindings {
+            binding: Binding {
+                values: ParameterValues {
+                    set: ParameterSet {
+                        version: "1.0",
+                        name: "nominal",
+                        parameters: Parameters {
+                            parameters: nominal_parameters(name, &md)?,
+                        },
+                    },
+                },
+            },
+        },
+    })
+}
+
+/// `SystemStructure.ssd` for the controller and the plant.
+fn ssd(controller: &Built, plant: &Built) -> Result<String> {
+    let md = quadleg_fmi::xml::parse(&controller.description)?;
+    let ssd = Ssd {
+        ssd: "http://ssp-standard.org/SSP1/SystemStructureDescription",
+        ssc: "http://ssp-standard.org/SSP1/SystemStructureCommon",
+        ssv: "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
+        version: "1.0",
+        name: NAME,
+        system: System {
+            name: NAME,
+            elements: Elements {
+                components: vec![component(CONTROLLER, controller)?, component(PLANT, plant)?],
+            },
+            connections: Connections {
+                connections: connections()
+                    .into_iter()
+                    .map(|(a, x, b, y)| Connection {
+                        start_element: a,
+                        start_connector: x,
+                        end_element: b,
+                        end_connector: y,
+                    })
+                    .collect(),
+            },
+        },
+        default_experiment: Experiment {
+            start_time: md.default_experiment.start_time,
+            stop_time: md.default_experiment.stop_time,
+        },
+    };
+    let mut xml = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    let mut ser = quick_xml::se::Serializer::new(&mut xml);
+    ser.indent(' ', 2);
+    ssd.serialize(ser).map_err(|e| e.to_string())?;
+    xml.push('\n');
+    Ok(xml)
+}
+
+/// Writes `target/fmu/QuadLegSystem.ssp` from the packaged FMUs.
+pub fn write(root: &Path, built: &[Built]) -> Result {
+    let find = |id: &str| {
+        built
+            .iter()
+            .find(|b| b.spec.identifier == id)
+            .ok_or_else(|| format!("{id} was not packaged"))
+    };
+    let (controller, plant) = (find("QuadLegController")?, find("QuadLegPlant")?);
+    let ssd = ssd(controller, plant)?;
+    let fmus: Vec<Vec<u8>> = [controller, plant]
+        .iter()
+        .map(|b| fs::read(&b.fmu).map_err(|e| format!("{}: {e}", b.fmu.display())))
+        .collect::<Result<_>>()?;
+    let out = target_dir(root).join("fmu").join(format!("{NAME}.ssp"));
+    zip(
+        &out,
+        &[
+            ("SystemStructure.ssd".into(), ssd.as_bytes()),
+            (
+                format!("resources/{}.fmu", controller.spec.identifier),
+                &fmus[0],
+            ),
+            (format!("resources/{}.fmu", plant.spec.identifier), &fmus[1]),
+        ],
+    )?;
+    eprintln!("xtask: wrote {}", out.display());
+    Ok(())
+}
