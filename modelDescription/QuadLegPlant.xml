@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadLegPlant" guid="{3c490c75-5427-57d3-97ec-b10e57227ee8}" description="The 3-DOF quadruped leg of Shojaei, Rahmanei and Sadati: rigid-body dynamics integrated by RK4 under a held joint torque" version="0.1.0" generationTool="quadleg 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuadLegPlant" guid="{cf29a474-1464-561c-ae94-dd7d43e96ffd}" description="The 3-DOF quadruped leg of Shojaei, Rahmanei and Sadati: rigid-body dynamics integrated by RK4 under a held joint torque" version="0.1.0" generationTool="quadleg 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="QuadLegPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -58,7 +58,6 @@
       <BaseUnit kg="1" m="-2" s="1"/>
     </Unit>
   </UnitDefinitions>
-  <TypeDefinitions/>
   <LogCategories>
     <Category name="logStatusError" description="Errors: bad arguments, illegal call sequences, failed steps. Always logged."/>
     <Category name="logStatusWarning" description="Warnings and discards. Always logged."/>

@@ -36,8 +36,13 @@ pub struct ModelDescription {
     pub co_simulation: CoSimulation,
     #[serde(rename = "UnitDefinitions")]
     pub unit_definitions: UnitDefinitions,
-    #[serde(rename = "TypeDefinitions")]
-    pub type_definitions: TypeDefinitions,
+    /// Absent when the model has no enumerations: the XSD wants at least one type.
+    #[serde(
+        rename = "TypeDefinitions",
+        skip_serializing_if = "Option::is_none",
+        default
+    )]
+    pub type_definitions: Option<TypeDefinitions>,
     #[serde(rename = "LogCategories")]
     pub log_categories: LogCategories,
     #[serde(rename = "DefaultExperiment")]
@@ -391,7 +396,7 @@ pub fn description<M: Model>(info: &ModelInfo<M>, guid: &str) -> ModelDescriptio
                 })
                 .collect(),
         },
-        type_definitions: TypeDefinitions {
+        type_definitions: (!h.enums.is_empty()).then(|| TypeDefinitions {
             types: h
                 .enums
                 .iter()
@@ -411,7 +416,7 @@ pub fn description<M: Model>(info: &ModelInfo<M>, guid: &str) -> ModelDescriptio
                     },
                 })
                 .collect(),
-        },
+        }),
         log_categories: LogCategories {
             categories: h
                 .log_categories

@@ -630,7 +630,9 @@ fn the_description_is_typed_and_reads_back() {
             start: Some(1)
         }
     );
-    let items = &md.type_definitions.types[0].enumeration.items;
+    let items = &md.type_definitions.as_ref().expect("an enumeration").types[0]
+        .enumeration
+        .items;
     assert_eq!(items.len(), 2);
     assert_eq!((items[1].name.as_str(), items[1].value), ("fast", 2));
     assert_eq!(md.model_structure.outputs.unknowns[0].index, 2);

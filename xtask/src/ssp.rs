@@ -220,8 +220,8 @@ struct Experiment {
 fn nominal_parameters(component: &str, md: &ModelDescription) -> Result<Vec<Parameter>> {
     let items: BTreeMap<(&str, i32), &str> = md
         .type_definitions
-        .types
         .iter()
+        .flat_map(|d| &d.types)
         .flat_map(|t| {
             t.enumeration
                 .items
