@@ -31,6 +31,9 @@ QUADLEG = Path(os.environ.get("QUADLEG_BIN", ROOT / "target/release/quadleg"))
 PLANT = Path(os.environ.get("QUADLEG_PLANT", ROOT / "target/release/quadleg-plant"))
 BRIDGE = Path(os.environ.get("QUADLEG_BRIDGE", ROOT / "target/release/quadleg-bridge"))
 RUN = Path(os.environ.get("QUADLEG_RUN", ROOT / "target/release/quadleg-run"))
+# Written beside the controller FMU by `cargo xtask fmu`.
+PLANT_FMU = FMU.parent / "QuadLegPlant.fmu"
+SSP = FMU.parent / "QuadLegSystem.ssp"
 def _items(type_name):
     """An enumeration's items from the tracked model description: the codes are
     defined once, on the Rust enums, and reach Python only through the XML."""
@@ -66,6 +69,30 @@ def unzipped(fmu_path):
     d = extract(fmu_path)
     yield d
     shutil.rmtree(d, ignore_errors=True)
+
+
+@pytest.fixture(scope="session")
+def plant_fmu_path():
+    assert PLANT_FMU.is_file(), f"{PLANT_FMU} is missing: run `cargo xtask fmu` first"
+    return str(PLANT_FMU)
+
+
+@pytest.fixture(scope="session")
+def plant_md(plant_fmu_path):
+    return read_model_description(plant_fmu_path)
+
+
+@pytest.fixture(scope="session")
+def plant_unzipped(plant_fmu_path):
+    d = extract(plant_fmu_path)
+    yield d
+    shutil.rmtree(d, ignore_errors=True)
+
+
+@pytest.fixture(scope="session")
+def ssp_path():
+    assert SSP.is_file(), f"{SSP} is missing: run `cargo xtask fmu` first"
+    return str(SSP)
 
 
 @pytest.fixture(scope="session")
@@ -144,8 +171,7 @@ class Slave:
         self.fmu.component = None
 
 
-@pytest.fixture
-def slave(md, unzipped):
+def _slaves(md, unzipped):
     made = []
 
     def make(name="leg", guid=None):
@@ -157,6 +183,18 @@ def slave(md, unzipped):
     for s in made:
         if getattr(s.fmu, "component", None):
             s.close()
+
+
+@pytest.fixture
+def slave(md, unzipped):
+    """Controller instances, freed after the test."""
+    yield from _slaves(md, unzipped)
+
+
+@pytest.fixture
+def plant_slave(plant_md, plant_unzipped):
+    """Plant FMU instances, freed after the test."""
+    yield from _slaves(plant_md, plant_unzipped)
 
 
 _legs = iter(range(1_000_000))
