@@ -625,10 +625,19 @@ fn the_description_is_typed_and_reads_back() {
     assert_eq!(md.model_variables.variables.len(), 3);
     assert_eq!(
         md.model_variables.variables[2].element,
-        quadleg_fmi::xml::Element::Enumeration {
-            declared_type: "Mode".into(),
+        quadleg_fmi::xml::Element::Integer {
+            min: Some(1),
+            max: Some(2),
             start: Some(1)
-        }
+        },
+        "FMI 2.0 masters on libcosim drop Enumeration variables, so they are written as Integer"
+    );
+    assert!(
+        md.model_variables.variables[2]
+            .description
+            .contains("Mode: slow = 1, fast = 2"),
+        "{}",
+        md.model_variables.variables[2].description
     );
     let items = &md.type_definitions.as_ref().expect("an enumeration").types[0]
         .enumeration

@@ -43,21 +43,21 @@ pub fn parse(fmu: &Fmu, text: &str) -> Result<(Variable, Value), String> {
     let bad = |what: &str| format!("--set {text}: `{value}` is not {what}");
     let parsed = match v.kind {
         Kind::Real => Value::Real(value.parse().map_err(|_| bad("a number"))?),
-        Kind::Integer => Value::Integer(value.parse().map_err(|_| bad("an integer"))?),
+        // FMI 2.0 FMUs of this layer write enumerations as Integer (libcosim drops
+        // Enumeration variables), so `controller` may arrive as either kind.
+        Kind::Integer | Kind::Enumeration => Value::Integer(match value.parse() {
+            Ok(code) => code,
+            Err(_) if name == "controller" => ControllerKind::from_item_name(value)
+                .map(ControllerKind::code)
+                .ok_or_else(|| bad("a controller (SMC, TJ, ATJ or its code)"))?,
+            Err(_) => return Err(bad("an integer")),
+        }),
         Kind::Boolean => Value::Boolean(match value {
             "true" | "1" => true,
             "false" | "0" => false,
             _ => return Err(bad("true or false")),
         }),
         Kind::String => Value::String(value.to_owned()),
-        // An item's code, or for `controller` its name (SMC, TJ, ATJ).
-        Kind::Enumeration => Value::Integer(match value.parse() {
-            Ok(code) => code,
-            Err(_) if name == "controller" => ControllerKind::from_item_name(value)
-                .map(ControllerKind::code)
-                .ok_or_else(|| bad("a controller (SMC, TJ, ATJ or its code)"))?,
-            Err(_) => return Err(bad("an enumeration code")),
-        }),
     };
     Ok((v.clone(), parsed))
 }

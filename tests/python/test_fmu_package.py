@@ -58,12 +58,16 @@ def test_every_variable_has_a_description_and_reals_have_units(md):
             assert v.unit, v.name
     by_name = {v.name: v for v in md.modelVariables}
     assert by_name["p[1]"].displayUnit == "mm" and by_name["q[2]"].displayUnit == "deg"
+    # Enumerations are written as Integer with their items in the description
+    # (libcosim drops FMI 2.0 Enumeration variables); the types are still declared.
     controller = by_name["controller"]
-    assert controller.type == "Enumeration" and controller.start == "3"
-    items = {i.name: i.value for i in controller.declaredType.items}
-    assert items == {"SMC": "1", "TJ": "2", "ATJ": "3"}
-    plant = {i.name: i.value for i in by_name["plant"].declaredType.items}
-    assert plant == {"embedded": "1", "external": "2", "shm": "3"}
+    assert controller.type == "Integer" and controller.start == "3"
+    assert (controller.min, controller.max) == ("1", "3")
+    assert "SMC = 1, TJ = 2, ATJ = 3" in controller.description
+    assert "embedded = 1, external = 2, shm = 3" in by_name["plant"].description
+    types = {t.name: {i.name: i.value for i in t.items} for t in md.typeDefinitions}
+    assert types["Controller"] == {"SMC": "1", "TJ": "2", "ATJ": "3"}
+    assert types["PlantMode"] == {"embedded": "1", "external": "2", "shm": "3"}
     assert by_name["plant_substeps"].type == "Integer" and by_name["plant_substeps"].max == "100"
     assert by_name["smc.Phi"].min == "0" and by_name["control_period"].max == "1"
 

@@ -40,6 +40,13 @@ fn connections() -> Vec<(&'static str, String, &'static str, String)> {
         .collect()
 }
 
+/// Outputs nothing is wired to, declared so that a master records them (fmpy's
+/// `simulate_ssp` returns only declared connectors).
+const RECORDED: [(&str, &[&str]); 2] = [
+    (CONTROLLER, &["e[1]", "e[2]", "e[3]", "rmse_norm", "energy"]),
+    (PLANT, &["p[1]", "p[2]", "p[3]"]),
+];
+
 /// Values the system sets beyond the FMUs' own start values: the controller
 /// measures the plant FMU instead of running its embedded one.
 const OVERRIDES: [(&str, &str, &str); 1] = [(CONTROLLER, "plant", "external")];
@@ -53,6 +60,8 @@ struct Ssd {
     ssc: &'static str,
     #[serde(rename = "@xmlns:ssv")]
     ssv: &'static str,
+    #[serde(rename = "@xmlns:osp")]
+    osp: &'static str,
     #[serde(rename = "@version")]
     version: &'static str,
     #[serde(rename = "@name")]
@@ -109,13 +118,11 @@ struct Connector {
     ty: ConnectorType,
 }
 
+/// Units are left out: neither master converts them, and every FMU variable is SI.
 #[derive(Serialize)]
 enum ConnectorType {
     #[serde(rename = "ssc:Real")]
-    Real {
-        #[serde(rename = "@unit", skip_serializing_if = "Option::is_none")]
-        unit: Option<String>,
-    },
+    Real,
 }
 
 #[derive(Serialize)]
@@ -213,6 +220,36 @@ struct Experiment {
     start_time: f64,
     #[serde(rename = "@stopTime")]
     stop_time: f64,
+    #[serde(rename = "ssd:Annotations")]
+    annotations: Annotations,
+}
+
+/// libcosim takes its step from this OSP annotation, and crashes without one
+/// when the caller gives no step size.
+#[derive(Serialize)]
+struct Annotations {
+    #[serde(rename = "ssc:Annotation")]
+    annotation: OspAnnotation,
+}
+
+#[derive(Serialize)]
+struct OspAnnotation {
+    #[serde(rename = "@type")]
+    kind: &'static str,
+    #[serde(rename = "osp:Algorithm")]
+    algorithm: OspAlgorithm,
+}
+
+#[derive(Serialize)]
+struct OspAlgorithm {
+    #[serde(rename = "osp:FixedStepAlgorithm")]
+    fixed_step: FixedStep,
+}
+
+#[derive(Serialize)]
+struct FixedStep {
+    #[serde(rename = "@baseStepSize")]
+    base_step_size: f64,
 }
 
 /// The nominal value of every parameter of `md`, its start value, with the
@@ -254,8 +291,8 @@ fn nominal_parameters(component: &str, md: &ModelDescription) -> Result<Vec<Para
             .iter()
             .find(|(c, name, _)| *c == component && *name == v.name)
         {
-            Some((_, _, item)) => ParameterValue::Enumeration {
-                value: (*item).to_owned(),
+            Some((_, _, item)) => ParameterValue::Integer {
+                value: code(md, &v.name, item)?,
             },
             None => value,
         };
@@ -267,29 +304,57 @@ fn nominal_parameters(component: &str, md: &ModelDescription) -> Result<Vec<Para
     Ok(out)
 }
 
+/// The code of enumeration item `item` of variable `name`. The FMI 2.0 layer
+/// writes enumeration variables as Integer (libcosim drops Enumeration ones) and
+/// names their type in the description; the type's items are still declared.
+fn code(md: &ModelDescription, name: &str, item: &str) -> Result<i32> {
+    let v = md
+        .model_variables
+        .variables
+        .iter()
+        .find(|v| v.name == name)
+        .ok_or_else(|| format!("no variable {name}"))?;
+    md.type_definitions
+        .iter()
+        .flat_map(|d| &d.types)
+        .filter(|t| v.description.contains(&format!("({}: ", t.name)))
+        .flat_map(|t| &t.enumeration.items)
+        .find(|i| i.name == item)
+        .map(|i| i.value)
+        .ok_or_else(|| format!("{name} has no item {item}"))
+}
+
 /// The component for one FMU: the connectors the system wires and its parameters.
 fn component(name: &'static str, built: &Built) -> Result<Component> {
     let md = quadleg_fmi::xml::parse(&built.description)?;
     let mut connectors = Vec::new();
-    for (from, out, to, input) in connections() {
-        let (variable, kind) = match (from == name, to == name) {
-            (true, _) => (out, "output"),
-            (_, true) => (input, "input"),
-            _ => continue,
-        };
+    let recorded = RECORDED
+        .iter()
+        .filter(|(c, _)| *c == name)
+        .flat_map(|(_, names)| names.iter().map(|n| (n.to_string(), "output")));
+    let wired = connections()
+        .into_iter()
+        .filter_map(|(from, out, to, input)| match (from == name, to == name) {
+            (true, _) => Some((out, "output")),
+            (_, true) => Some((input, "input")),
+            _ => None,
+        });
+    // fmpy's SSP reader wires an undeclared input to the previous connection's
+    // source, so every wired input is declared, and no other.
+    for (variable, kind) in wired.chain(recorded) {
         let v = md
             .model_variables
             .variables
             .iter()
             .find(|v| v.name == variable)
             .ok_or_else(|| format!("{name} has no variable {variable}"))?;
-        let Element::Real { unit, .. } = &v.element else {
+        let Element::Real { .. } = &v.element else {
             return Err(format!("{name}.{variable} is not a Real"));
         };
         connectors.push(Connector {
             name: variable,
             kind,
-            ty: ConnectorType::Real { unit: unit.clone() },
+            ty: ConnectorType::Real,
         });
     }
     Ok(Component {
@@ -320,6 +385,7 @@ fn ssd(controller: &Built, plant: &Built) -> Result<String> {
         ssd: "http://ssp-standard.org/SSP1/SystemStructureDescription",
         ssc: "http://ssp-standard.org/SSP1/SystemStructureCommon",
         ssv: "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
+        osp: "http://opensimulationplatform.com/SSP/OSPAnnotations",
         version: "1.0",
         name: NAME,
         system: System {
@@ -342,6 +408,16 @@ fn ssd(controller: &Built, plant: &Built) -> Result<String> {
         default_experiment: Experiment {
             start_time: md.default_experiment.start_time,
             stop_time: md.default_experiment.stop_time,
+            annotations: Annotations {
+                annotation: OspAnnotation {
+                    kind: "com.opensimulationplatform",
+                    algorithm: OspAlgorithm {
+                        fixed_step: FixedStep {
+                            base_step_size: md.default_experiment.step_size,
+                        },
+                    },
+                },
+            },
         },
     };
     let mut xml = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
