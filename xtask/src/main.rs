@@ -189,6 +189,10 @@ fn bench() -> Result {
         .arg("tests/python/bench_fmpy.py")
         .arg(&fmu)
         .current_dir(root()))?;
+    run(Command::new(&python)
+        .arg("tests/python/bench_system.py")
+        .arg(&fmu)
+        .current_dir(root()))?;
     debian(&[("stress-ng", "stress-ng"), ("cyclictest", "rt-tests")])?;
     run(Command::new(&python)
         .arg("tests/python/bench_bridge.py")
