@@ -1,8 +1,12 @@
 //! The registry of live handles. A C host holds instances and FMU states alike as
 //! `void*`, and mixing them up is an easy mistake; every pointer the layer hands out
-//! is recorded here with its kind and model type, and every pointer a host passes
+//! is recorded here with its kind and handle type, and every pointer a host passes
 //! in is looked up before it is touched. A pointer that is not live, or is live as
 //! the other kind, is an error, never a cast.
+//!
+//! The handle type is a layer's instance type (`Instance<M, H>`), for instances and
+//! their FMU states alike: two models in one process, or the FMI 2.0 and FMI 3.0
+//! layers of one library, never see each other's handles as their own.
 
 use std::any::TypeId;
 use std::collections::HashMap;
@@ -21,7 +25,7 @@ pub enum Kind {
 #[derive(Clone, Copy, Debug)]
 struct Entry {
     kind: Kind,
-    /// The model type, so that two models in one process never see each other's handles.
+    /// The handle type, so that two models or layers never see each other's handles.
     model: TypeId,
 }
 
@@ -41,13 +45,19 @@ pub fn register<M: 'static>(ptr: usize, kind: Kind) {
     );
 }
 
-/// What `ptr` is for model `M`, if it is live.
+/// What `ptr` is for handle type `M`, if it is live as one.
 pub fn kind_of<M: 'static>(ptr: usize) -> Option<Kind> {
     live()
         .as_ref()?
         .get(&ptr)
         .filter(|e| e.model == TypeId::of::<M>())
         .map(|e| e.kind)
+}
+
+/// Whether `ptr` is live as a handle of any type: a pointer that another model
+/// or layer of this library handed out.
+pub fn is_live(ptr: usize) -> bool {
+    live().as_ref().is_some_and(|map| map.contains_key(&ptr))
 }
 
 /// Forgets `ptr` if it is live as `kind`; true when it was.

@@ -1,6 +1,10 @@
 //! What a model tells the layer about itself: its identity, capabilities, log
-//! categories, units, enumerations and variables. The GUID, `modelDescription.xml`
-//! and every run-time check come from this one value.
+//! categories, units, enumerations and variables. Each standard's
+//! `modelDescription.xml`, GUID or instantiation token, and every run-time check
+//! come from this one value.
+
+use std::any::Any;
+use std::sync::OnceLock;
 
 use crate::Model;
 use crate::variable::{Access, Causality, Start, Value, Variable};
@@ -16,7 +20,8 @@ pub struct Capabilities {
     pub can_be_instantiated_only_once_per_process: bool,
 }
 
-/// A log category the host may switch on with fmi2SetDebugLogging.
+/// A log category the host may switch on with fmi2SetDebugLogging or
+/// fmi3SetDebugLogging.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct LogCategory {
     pub name: &'static str,
@@ -153,21 +158,63 @@ pub struct Header {
     pub default_experiment: DefaultExperiment,
 }
 
+/// One entry of the variable table as a standard with arrays sees it: a scalar
+/// variable, or the consecutive elements of one array.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Group {
+    /// The position of its first variable in [`ModelInfo::variables`].
+    pub first: usize,
+    pub len: usize,
+}
+
+impl Group {
+    /// Its variables.
+    pub fn variables<'a, M>(&self, info: &'a ModelInfo<M>) -> &'a [Variable<M>] {
+        &info.variables[self.first..self.first + self.len]
+    }
+
+    /// Its name: the array's, or the scalar's own.
+    pub fn name<'a, M>(&self, info: &'a ModelInfo<M>) -> &'a str {
+        let first = &info.variables[self.first];
+        first.array.as_ref().map_or(&first.name, |a| &a.array)
+    }
+
+    /// Its description: the array's, or the scalar's own.
+    pub fn description<'a, M>(&self, info: &'a ModelInfo<M>) -> &'a str {
+        let first = &info.variables[self.first];
+        first
+            .array
+            .as_ref()
+            .map_or(&first.description, |a| &a.description)
+    }
+
+    pub fn is_array<M>(&self, info: &ModelInfo<M>) -> bool {
+        info.variables[self.first].array.is_some()
+    }
+}
+
+/// What a layer derives from a description once (its GUID, its own numbering),
+/// kept beside the description. Each layer owns one slot; the description itself
+/// knows no standard.
+pub(crate) type LayerCache = OnceLock<Box<dyn Any + Send + Sync>>;
+
 /// A model's whole description.
 pub struct ModelInfo<M> {
     pub header: Header,
     pub variables: Vec<Variable<M>>,
-    guid: String,
+    groups: Vec<Group>,
+    layers: [LayerCache; 2],
 }
 
 impl<M: Model> ModelInfo<M> {
     /// Numbers the variables from 1 in order, reads each parameter's and input's
-    /// start value from a fresh model, and computes the GUID.
+    /// start value from a fresh model, and groups array elements.
     ///
     /// # Panics
     /// On a description that contradicts itself: a missing layer log category, an
-    /// enumeration variable of an undeclared type, a start value outside its range.
-    /// These are programming errors, caught by the model's first test.
+    /// enumeration variable of an undeclared type, a start value outside its range,
+    /// array elements out of order or unlike each other, two variables or arrays
+    /// of one name. These are programming errors, caught by the model's first test.
     pub fn new(header: Header, mut variables: Vec<Variable<M>>) -> Self {
         for c in LogCategory::LAYER {
             assert!(
@@ -213,15 +260,17 @@ impl<M: Model> ModelInfo<M> {
             };
             v.start = Some(start);
         }
-        let mut info = Self {
+        let groups = groups(&variables);
+        Self {
             header,
             variables,
-            guid: String::new(),
-        };
-        info.guid = crate::xml::guid_of(&info);
-        info
+            groups,
+            layers: Default::default(),
+        }
     }
+}
 
+impl<M> ModelInfo<M> {
     /// The variable with value reference `vr`: references are dense from 1.
     pub fn variable(&self, vr: u32) -> Option<&Variable<M>> {
         self.variables
@@ -232,14 +281,106 @@ impl<M: Model> ModelInfo<M> {
         self.header.enums.iter().find(|e| e.name == name)
     }
 
-    /// Changes whenever anything in the description changes: a name-based (v5)
-    /// UUID of the description's XML with the GUID left out.
-    pub fn guid(&self) -> &str {
-        &self.guid
+    /// The table with each array's elements taken together, in table order.
+    pub fn groups(&self) -> &[Group] {
+        &self.groups
     }
 
-    /// `modelDescription.xml`.
+    /// What the layer owning `slot` derived from this description, made once.
+    pub(crate) fn layer<T: Any + Send + Sync>(
+        &self,
+        slot: usize,
+        make: impl FnOnce(&Self) -> T,
+    ) -> &T {
+        self.layers[slot]
+            .get_or_init(|| Box::new(make(self)))
+            .downcast_ref()
+            .expect("each slot belongs to one layer")
+    }
+}
+
+impl<M: Model> ModelInfo<M> {
+    /// The FMI 2.0 GUID: a name-based (v5) UUID of the FMI 2.0 description's XML
+    /// with the GUID left out, so it changes whenever the description does. The
+    /// FMI 3.0 instantiation token is made the same way, by its layer.
+    pub fn guid(&self) -> &str {
+        crate::fmi2::guid(self)
+    }
+
+    /// The FMI 2.0 `modelDescription.xml`; [`crate::fmi3::model_description`] writes
+    /// the FMI 3.0 one.
     pub fn xml(&self) -> String {
-        crate::xml::write(self, &self.guid)
+        crate::fmi2::xml::write(self)
+    }
+}
+
+/// Groups consecutive array elements, checking that each array is declared whole,
+/// in order, with alike elements, and that no two groups share a name.
+fn groups<M>(variables: &[Variable<M>]) -> Vec<Group> {
+    let mut groups = Vec::new();
+    let mut i = 0;
+    while i < variables.len() {
+        let first = &variables[i];
+        let len = match &first.array {
+            None => 1,
+            Some(a) => {
+                assert_eq!(
+                    a.index, 0,
+                    "{}: array `{}` must start with its element 0",
+                    first.name, a.array
+                );
+                for (k, v) in variables[i..].iter().take(a.len).enumerate() {
+                    let b = v.array.as_ref();
+                    assert!(
+                        b.is_some_and(|b| b.array == a.array
+                            && b.index == k
+                            && b.len == a.len
+                            && b.description == a.description),
+                        "{}: expected element {k} of array `{}` ({} elements)",
+                        v.name,
+                        a.array,
+                        a.len
+                    );
+                    assert!(
+                        v.causality == first.causality
+                            && v.variability == first.variability
+                            && same_kind(&v.value, &first.value),
+                        "{}: the elements of array `{}` differ in causality, variability, type, unit or range",
+                        v.name,
+                        a.array
+                    );
+                }
+                assert!(
+                    i + a.len <= variables.len(),
+                    "array `{}` has fewer than {} elements",
+                    a.array,
+                    a.len
+                );
+                a.len
+            }
+        };
+        groups.push(Group { first: i, len });
+        i += len;
+    }
+    let mut names = std::collections::HashSet::new();
+    for g in &groups {
+        let first = &variables[g.first];
+        let name = first.array.as_ref().map_or(&first.name, |a| &a.array);
+        assert!(
+            names.insert(name.as_str()),
+            "two variables are named `{name}`"
+        );
+    }
+    groups
+}
+
+/// Whether two values have one type, unit and range, as the elements of one array must.
+fn same_kind<M>(a: &Value<M>, b: &Value<M>) -> bool {
+    match (a, b) {
+        (Value::Real(x, _), Value::Real(y, _)) => x == y,
+        (Value::Integer(x, _), Value::Integer(y, _)) => x == y,
+        (Value::Enumeration(x, _), Value::Enumeration(y, _)) => x == y,
+        (Value::Boolean(_), Value::Boolean(_)) | (Value::String(_), Value::String(_)) => true,
+        _ => false,
     }
 }

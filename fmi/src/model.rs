@@ -17,7 +17,7 @@ pub trait Model: Clone + Serialize + DeserializeOwned + Send + 'static {
     /// A fresh instance; its values are the start values of the description.
     fn new() -> Self;
 
-    /// Called from fmi2SetupExperiment with the host's times.
+    /// Called with the host's times (fmi2SetupExperiment, fmi3EnterInitializationMode).
     fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Result;
 
     /// Leaves initialization mode: check the parameters and build the run.
@@ -31,7 +31,7 @@ pub trait Model: Clone + Serialize + DeserializeOwned + Send + 'static {
     /// Called after the host set one or more values.
     fn values_changed(&mut self) {}
 
-    /// Called after fmi2SetFMUstate replaced the model with a saved copy: state that
+    /// Called after setting an FMU state replaced the model with a saved copy: state that
     /// lives outside the process (a remote plant) must be brought back in line.
     fn state_restored(&mut self) {}
 }

@@ -3,14 +3,24 @@
 //! A model call returns `Ok` (perhaps having raised warnings through its
 //! [`Log`](crate::Log)) or an [`Error`] that says how bad it is:
 //! - **Discard**: the call did nothing; the instance stays where it was;
-//! - **Error**: the instance moves to the error state, and fmi2Reset recovers it;
-//! - **Fatal**: the instance moves to the fatal state; only fmi2FreeInstance remains.
+//! - **Error**: the instance moves to the error state, and a reset recovers it;
+//! - **Fatal**: the instance moves to the fatal state; only freeing it remains.
 //!
-//! The layer turns the outcome into the returned status in one place, `guard`.
+//! The layer turns the outcome into the returned status in one place, `guard`, as
+//! a [`Code`] that each standard's layer spells as its own C enum.
 
 use std::fmt;
 
-use crate::ffi::Status;
+/// What a call returns, before a layer turns it into its standard's status enum
+/// (fmi2Status, fmi3Status: the same numbers).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Code {
+    Ok,
+    Warning,
+    Discard,
+    Error,
+    Fatal,
+}
 
 /// How bad a failure is; see the module docs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -21,11 +31,11 @@ pub enum Severity {
 }
 
 impl Severity {
-    pub fn status(self) -> Status {
+    pub fn code(self) -> Code {
         match self {
-            Self::Discard => Status::Discard,
-            Self::Error => Status::Error,
-            Self::Fatal => Status::Fatal,
+            Self::Discard => Code::Discard,
+            Self::Error => Code::Error,
+            Self::Fatal => Code::Fatal,
         }
     }
 }
@@ -77,7 +87,7 @@ impl fmt::Display for Error {
 
 impl std::error::Error for Error {}
 
-/// A plain message is an fmi2Error: the common case.
+/// A plain message is an error: the common case.
 impl From<String> for Error {
     fn from(message: String) -> Self {
         Self::error(message)
@@ -93,7 +103,7 @@ impl From<&str> for Error {
 pub type Result<T = (), E = Error> = std::result::Result<T, E>;
 
 /// Warnings a model raises during a call that still succeeds. Each is logged, and
-/// the call returns fmi2Warning.
+/// the call returns a warning status.
 #[derive(Debug, Default)]
 pub struct Log {
     pub(crate) warnings: Vec<String>,

@@ -2,12 +2,16 @@
 //! value lives. The description, the start values and every run-time check come
 //! from this one declaration.
 //!
-//! A variable's accessor is typed by its base type, so fmi2GetReal can only ever
+//! A variable's accessor is typed by its base type, so a Real getter can only ever
 //! reach a Real: asking a Boolean for a Real is an error the layer answers, never a
 //! case the model has to handle.
+//!
+//! Variables are scalars. The elements of a vector are declared as such with
+//! [`Variable::element`]; a standard with arrays shows them as one.
 
 use std::fmt;
 
+use crate::phase::{Phase, Standard};
 use crate::status::{Error, Result};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -207,6 +211,20 @@ pub enum Start {
     String(String),
 }
 
+/// Where a scalar variable sits in an array: a standard with arrays (FMI 3.0)
+/// shows the consecutive elements of one array as one variable, a standard
+/// without (FMI 2.0) shows each element as the scalar it is.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ArrayElement {
+    /// The array's name, as the standard with arrays shows it: `q` for `q[1]`.
+    pub array: String,
+    /// 0-based position in the array.
+    pub index: usize,
+    pub len: usize,
+    /// What the whole array means (each element's own description says which one).
+    pub description: String,
+}
+
 /// One scalar variable. Value references are assigned by [`crate::ModelInfo`].
 pub struct Variable<M> {
     pub name: String,
@@ -217,6 +235,8 @@ pub struct Variable<M> {
     pub value: Value<M>,
     /// Read from a fresh model for parameters and inputs; outputs have none.
     pub start: Option<Start>,
+    /// Set by [`Variable::element`] for the elements of an array.
+    pub array: Option<ArrayElement>,
 }
 
 impl<M> Variable<M> {
@@ -246,6 +266,7 @@ impl<M> Variable<M> {
             description: description.into(),
             value,
             start: None,
+            array: None,
         }
     }
 
@@ -255,15 +276,38 @@ impl<M> Variable<M> {
         self
     }
 
-    /// Whether the host may set this variable in `state` (FMI 2.0 §3.2.3, §4.2.4).
-    pub fn check_settable(&self, state: crate::State) -> Result<()> {
-        use crate::State::{InitializationMode, Instantiated, StepComplete};
+    /// Declares this variable element `index` (0-based) of the array `array` of
+    /// `len` elements, which means `description` as a whole. The elements must be
+    /// declared one after another, in order, with the same type, causality,
+    /// variability, unit and range; [`crate::ModelInfo::new`] checks that.
+    pub fn element(
+        mut self,
+        array: impl Into<String>,
+        index: usize,
+        len: usize,
+        description: impl Into<String>,
+    ) -> Self {
+        assert!(index < len, "{}: element {index} of {len}", self.name);
+        self.array = Some(ArrayElement {
+            array: array.into(),
+            index,
+            len,
+            description: description.into(),
+        });
+        self
+    }
+
+    /// Whether the host may set this variable in `phase`: outputs never, fixed
+    /// parameters until initialization ends, the others until the run ends (FMI 2.0
+    /// §3.2.3 and §4.2.4, FMI 3.0 §2.3 and §4.2.1 say the same).
+    pub fn check_settable(&self, phase: Phase, standard: &Standard) -> Result<()> {
+        use Phase::{InitializationMode, Instantiated, Stepping};
         let ok = match (self.causality, self.variability) {
             (Causality::Output, _) => false,
             (Causality::Parameter, Variability::Fixed) => {
-                matches!(state, Instantiated | InitializationMode)
+                matches!(phase, Instantiated | InitializationMode)
             }
-            _ => matches!(state, Instantiated | InitializationMode | StepComplete),
+            _ => matches!(phase, Instantiated | InitializationMode | Stepping),
         };
         if ok {
             Ok(())
@@ -274,8 +318,10 @@ impl<M> Variable<M> {
             )))
         } else {
             Err(Error::error(format!(
-                "`{}` is a fixed parameter and cannot be set in the {state:?} state (only before fmi2ExitInitializationMode)",
-                self.name
+                "`{}` is a fixed parameter and cannot be set in the {} state (only before {}ExitInitializationMode)",
+                self.name,
+                standard.phase(phase),
+                standard.prefix
             )))
         }
     }

@@ -7,6 +7,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::info::{EnumType, Header};
+use crate::variable::{Causality, Variability};
 
 #[derive(Debug, PartialEq, Serialize, Deserialize)]
 pub struct UnitDefinitions {
@@ -76,6 +77,34 @@ pub struct DefaultExperiment {
     pub stop_time: f64,
     #[serde(rename = "@stepSize")]
     pub step_size: f64,
+}
+
+/// The `causality` attribute: both standards spell these alike.
+pub fn causality_name(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+    }
+}
+
+/// The `variability` attribute: both standards spell these alike.
+pub fn variability_name(v: Variability) -> &'static str {
+    match v {
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Continuous => "continuous",
+        Variability::Discrete => "discrete",
+    }
+}
+
+/// The `initial` attribute both standards give a variable of this causality.
+pub fn initial_name(c: Causality) -> Option<String> {
+    match c {
+        Causality::Parameter => Some("exact".to_owned()),
+        Causality::Output => Some("calculated".to_owned()),
+        Causality::Input => None,
+    }
 }
 
 pub fn unit_definitions(h: &Header) -> UnitDefinitions {

@@ -4,8 +4,10 @@
 use std::ffi::{CStr, CString, c_char};
 use std::sync::{Mutex, OnceLock};
 
-use quadleg_fmi::api;
-use quadleg_fmi::ffi::{CallbackFunctions, Component, ComponentEnvironment, FmiString, Status};
+use quadleg_fmi::fmi2::api;
+use quadleg_fmi::fmi2::ffi::{
+    CallbackFunctions, Component, ComponentEnvironment, FmiString, Status,
+};
 use quadleg_fmi::{
     Access, Bound, Capabilities, Causality, DefaultExperiment, EnumType, Enumeration, Error,
     Header, Log, LogCategory, Model, ModelInfo, Range, RealAttributes, Result, Value, Variable,
@@ -165,7 +167,7 @@ unsafe extern "C" fn logger(
 }
 
 fn callbacks() -> CallbackFunctions {
-    quadleg_fmi::ffi::callbacks_with(logger, std::ptr::null_mut())
+    quadleg_fmi::fmi2::ffi::callbacks_with(logger, std::ptr::null_mut())
 }
 
 fn instantiate(name: &str) -> Component {
@@ -409,7 +411,7 @@ fn messages_are_printf_safe() {
         Status::Error
     );
     // A message with '%' in it: the model's own error text goes through the same path.
-    let text = quadleg_fmi::instance::printf_safe("100% of %s");
+    let text = quadleg_fmi::fmi2::printf_safe("100% of %s");
     assert_eq!(text.to_str().unwrap(), "100%% of %%s");
     api::free_instance::<Toy>(c);
 }
@@ -620,12 +622,12 @@ fn ranges_enumerations_and_tolerances_are_checked_by_the_layer() {
 #[test]
 fn the_description_is_typed_and_reads_back() {
     let xml = Toy::info().xml();
-    let md = quadleg_fmi::xml::parse(&xml).unwrap();
+    let md = quadleg_fmi::fmi2::xml::parse(&xml).unwrap();
     assert_eq!(md.guid, Toy::info().guid());
     assert_eq!(md.model_variables.variables.len(), 3);
     assert_eq!(
         md.model_variables.variables[2].element,
-        quadleg_fmi::xml::Element::Integer {
+        quadleg_fmi::fmi2::xml::Element::Integer {
             min: Some(1),
             max: Some(2),
             start: Some(1)
@@ -646,22 +648,24 @@ fn the_description_is_typed_and_reads_back() {
     assert_eq!((items[1].name.as_str(), items[1].value), ("fast", 2));
     assert_eq!(md.model_structure.outputs.unknowns[0].index, 2);
     // Written again from what was read, it is the same text.
-    assert_eq!(quadleg_fmi::xml::to_string(&md), xml);
+    assert_eq!(quadleg_fmi::fmi2::xml::to_string(&md), xml);
 }
 
 #[test]
 fn the_function_table_names_every_function_once() {
-    let names: std::collections::HashSet<_> =
-        quadleg_fmi::functions::ALL.iter().map(|f| f.name).collect();
+    let names: std::collections::HashSet<_> = quadleg_fmi::fmi2::functions::ALL
+        .iter()
+        .map(|f| f.name)
+        .collect();
     assert_eq!(names.len(), 34);
     assert!(
-        quadleg_fmi::functions::DO_STEP
+        quadleg_fmi::fmi2::functions::DO_STEP
             .mask
-            .allows(quadleg_fmi::State::StepComplete)
+            .allows(quadleg_fmi::Phase::Stepping)
     );
     assert!(
-        !quadleg_fmi::functions::DO_STEP
+        !quadleg_fmi::fmi2::functions::DO_STEP
             .mask
-            .allows(quadleg_fmi::State::Fatal)
+            .allows(quadleg_fmi::Phase::Fatal)
     );
 }

@@ -6,7 +6,7 @@ use std::time::{Duration, Instant};
 use criterion::{Criterion, criterion_group, criterion_main};
 use quadleg::model::LegController;
 use quadleg::{ClosedLoop, Config, ControllerKind};
-use quadleg_fmi::ffi::ValueReference;
+use quadleg_fmi::fmi2::ffi::ValueReference;
 use quadleg_fmi::{Causality, Log, Model, Value};
 use quadleg_plant::ipc::names::LegName;
 use quadleg_testkit::host::Instance;

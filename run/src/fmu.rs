@@ -13,7 +13,7 @@ use std::ffi::{CStr, CString, c_char, c_int, c_void};
 use std::path::Path;
 
 use fmi_schema::fmi2::{Causality, Fmi2ModelDescription, ScalarVariable, ScalarVariableElement};
-use quadleg_fmi::ffi::{
+use quadleg_fmi::fmi2::ffi::{
     CallbackFunctions, Component, ComponentEnvironment, FmiString, ValueReference, callbacks_with,
 };
 
@@ -277,7 +277,7 @@ impl<'a> Slave<'a> {
         let logger = unsafe {
             std::mem::transmute::<
                 unsafe extern "C" fn(ComponentEnvironment, FmiString, c_int, FmiString, FmiString),
-                quadleg_fmi::ffi::FixedLogger,
+                quadleg_fmi::fmi2::ffi::FixedLogger,
             >(log_message)
         };
         let mut callbacks = callbacks_with(logger, env);

@@ -4,7 +4,7 @@ use iceoryx2::port::listener::Listener;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
-use quadleg_fmi::ffi::ValueReference;
+use quadleg_fmi::fmi2::ffi::ValueReference;
 use quadleg_plant::ipc::Telemetry;
 use quadleg_plant::ipc::names::LegName;
 use quadleg_plant::ipc::realtime::RealTimeServices;

@@ -6,7 +6,7 @@ use std::ffi::{CStr, CString, c_void};
 
 use quadleg::model::LegController;
 use quadleg_fmi::Model;
-use quadleg_fmi::ffi::{
+use quadleg_fmi::fmi2::ffi::{
     CallbackFunctions, Component, ComponentEnvironment, FmiString, Status, ValueReference,
     callbacks_with,
 };
@@ -16,7 +16,7 @@ use quadleg_fmi::ffi::{
 pub mod abi {
     use std::ffi::c_char;
 
-    use quadleg_fmi::ffi::{
+    use quadleg_fmi::fmi2::ffi::{
         CallbackFunctions, Component, FmiString, FmuState, Status, ValueReference,
     };
 

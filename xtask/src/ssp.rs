@@ -10,7 +10,7 @@ use std::collections::BTreeMap;
 use std::fs;
 use std::path::Path;
 
-use quadleg_fmi::xml::{Element, ModelDescription};
+use quadleg_fmi::fmi2::xml::{Element, ModelDescription};
 use serde::Serialize;
 
 use crate::Result;
@@ -326,7 +326,7 @@ fn code(md: &ModelDescription, name: &str, item: &str) -> Result<i32> {
 
 /// The component for one FMU: the connectors the system wires and its parameters.
 fn component(name: &'static str, built: &Built) -> Result<Component> {
-    let md = quadleg_fmi::xml::parse(&built.description)?;
+    let md = quadleg_fmi::fmi2::xml::parse(&built.description)?;
     let mut connectors = Vec::new();
     let recorded = RECORDED
         .iter()
@@ -380,7 +380,7 @@ fn component(name: &'static str, built: &Built) -> Result<Component> {
 
 /// `SystemStructure.ssd` for the controller and the plant.
 fn ssd(controller: &Built, plant: &Built) -> Result<String> {
-    let md = quadleg_fmi::xml::parse(&controller.description)?;
+    let md = quadleg_fmi::fmi2::xml::parse(&controller.description)?;
     let ssd = Ssd {
         ssd: "http://ssp-standard.org/SSP1/SystemStructureDescription",
         ssc: "http://ssp-standard.org/SSP1/SystemStructureCommon",

@@ -2,6 +2,8 @@
 
 use std::ffi::{c_char, c_int, c_uint, c_void};
 
+use crate::status::Code;
+
 pub type Component = *mut c_void;
 pub type ComponentEnvironment = *mut c_void;
 pub type FmuState = *mut c_void;
@@ -26,6 +28,18 @@ pub enum Status {
     Error = 3,
     Fatal = 4,
     Pending = 5,
+}
+
+impl From<Code> for Status {
+    fn from(code: Code) -> Self {
+        match code {
+            Code::Ok => Self::Ok,
+            Code::Warning => Self::Warning,
+            Code::Discard => Self::Discard,
+            Code::Error => Self::Error,
+            Code::Fatal => Self::Fatal,
+        }
+    }
 }
 
 /// fmi2Type.

@@ -1,30 +1,18 @@
 //! The one table of FMI 2.0 co-simulation functions: each function's C name beside
-//! the states it may be called in (FMI 2.0 Table 4.2.4), as Reference-FMUs'
+//! the phases it may be called in (FMI 2.0 Table 4.2.4), as Reference-FMUs'
 //! `BEGIN_FUNCTION` keeps them together. Every exported function names its row.
 
-use crate::state::{Mask, State};
+pub use crate::phase::Function;
+use crate::phase::{ALIVE, Phase};
 
-/// An FMI function: its C name and the states that allow it.
-#[derive(Clone, Copy, Debug)]
-pub struct Function {
-    pub name: &'static str,
-    pub mask: Mask,
-}
-
-use State::{
-    Error as Err_, InitializationMode as Init, Instantiated as Inst, StepComplete as Step,
+use Phase::{
+    Error as Err_, InitializationMode as Init, Instantiated as Inst, Stepping as Step,
     Terminated as Term,
 };
 
-const fn f(name: &'static str, states: &[State]) -> Function {
-    Function {
-        name,
-        mask: Mask::of(states),
-    }
+const fn f(name: &'static str, phases: &[Phase]) -> Function {
+    Function::new(name, phases)
 }
-
-/// Every state but Fatal: after fmi2Fatal only fmi2FreeInstance is allowed.
-const ALIVE: &[State] = &[Inst, Init, Step, Term, Err_];
 
 pub const GET_TYPES_PLATFORM: Function = f("fmi2GetTypesPlatform", ALIVE);
 pub const GET_VERSION: Function = f("fmi2GetVersion", ALIVE);
@@ -33,7 +21,7 @@ pub const INSTANTIATE: Function = f("fmi2Instantiate", &[]);
 /// Not guarded: a host may free an instance in any state, Fatal included.
 pub const FREE_INSTANCE: Function = f(
     "fmi2FreeInstance",
-    &[Inst, Init, Step, Term, Err_, State::Fatal],
+    &[Inst, Init, Step, Term, Err_, Phase::Fatal],
 );
 pub const SETUP_EXPERIMENT: Function = f("fmi2SetupExperiment", &[Inst]);
 pub const ENTER_INITIALIZATION_MODE: Function = f("fmi2EnterInitializationMode", &[Inst]);

@@ -1,0 +1,93 @@
+//! The FMI 2.0 co-simulation layer: its C types, its function table, its 34
+//! functions over any [`crate::Model`], its `modelDescription.xml`, and
+//! [`crate::export_fmi2!`]. What it shares with the FMI 3.0 layer (the guard,
+//! handles, values, FMU states) is the crate's standard-free part.
+
+pub mod api;
+mod export;
+pub mod ffi;
+pub mod functions;
+pub mod xml;
+
+use std::ffi::{CStr, CString};
+
+use crate::info::ModelInfo;
+use crate::instance::Host as LayerHost;
+use crate::model::Model;
+use crate::phase::Standard;
+use crate::status::Code;
+use ffi::{ComponentEnvironment, Logger};
+
+/// How FMI 2.0 names things: co-simulation's stepComplete is the stepping phase.
+pub static STANDARD: Standard = Standard {
+    prefix: "fmi2",
+    phases: [
+        "Instantiated",
+        "InitializationMode",
+        "StepComplete",
+        "Terminated",
+        "Error",
+        "Fatal",
+    ],
+};
+
+/// An instance's way to the host: the logger and environment of fmi2Instantiate.
+pub struct Host {
+    logger: Logger,
+    environment: ComponentEnvironment,
+}
+
+// SAFETY: the environment pointer is the host's, passed back to its own logger
+// only. FMI lets a host call an instance from any thread as long as calls do not
+// overlap, and the instance's mutex enforces even that.
+unsafe impl Send for Host {}
+// SAFETY: as for Send; the host is never mutated.
+unsafe impl Sync for Host {}
+
+impl Host {
+    pub fn new(logger: Logger, environment: ComponentEnvironment) -> Self {
+        Self {
+            logger,
+            environment,
+        }
+    }
+}
+
+impl LayerHost for Host {
+    const STANDARD: &'static Standard = &STANDARD;
+    const ALWAYS_LOGGED: Code = Code::Warning;
+
+    fn send(&self, instance: &CStr, status: Code, category: &str, message: &str) {
+        let category = printf_safe(category);
+        let message = printf_safe(message);
+        // SAFETY: the host gave us this logger for exactly these arguments; every
+        // string is NUL-terminated and outlives the call, and no variadic argument
+        // is passed.
+        unsafe {
+            (self.logger)(
+                self.environment,
+                instance.as_ptr(),
+                status.into(),
+                category.as_ptr(),
+                message.as_ptr(),
+            )
+        };
+    }
+}
+
+/// Makes a message safe for a host that hands it to printf as the format string, as
+/// fmpy's logging proxy, FMI Library and libcosim all do: every '%' is doubled, and
+/// no variadic arguments are passed, so such a host prints the text as written.
+pub fn printf_safe(message: &str) -> CString {
+    let text = message.replace('%', "%%").replace('\0', " ");
+    CString::new(text).expect("NUL bytes were replaced")
+}
+
+/// The layer's instances.
+pub type Instance<M> = crate::instance::Instance<M, Host>;
+
+/// The GUID: a name-based (v5) UUID of this description's XML written with an
+/// empty GUID, made once per model.
+pub fn guid<M: Model>(info: &ModelInfo<M>) -> &str {
+    info.layer(0, xml::guid_of)
+}
