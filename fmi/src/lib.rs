@@ -1,12 +1,12 @@
 //! Generic FMI co-simulation layers, in the manner of the modelica
-//! Reference-FMUs' `fmi2Functions.c`: FMI 2.0 in [`fmi2`], over a model
-//! interface that knows no standard, for any [`Model`].
+//! Reference-FMUs' `fmi2Functions.c` and `fmi3Functions.c`: FMI 2.0 in [`fmi2`]
+//! and FMI 3.0 in [`fmi3`], siblings over one model interface, for any [`Model`].
 //!
 //! Each layer knows its standard: its C types, its table of functions with their
 //! allowed phases, its `modelDescription.xml`, its export macro. The model knows
 //! neither: it implements [`Model`], declares its variables once in a
 //! [`ModelInfo`] (vectors as array elements, see [`Variable::element`]), and calls
-//! [`export_fmi2!`] once.
+//! [`export_fmi2!`] and [`export_fmi3!`] once each. One library may export both.
 //!
 //! What both layers do alike is written once, here: the guard that escalates
 //! statuses ([`instance`]), the registry of live handles ([`handles`]), moving and
@@ -16,6 +16,7 @@
 
 pub mod calls;
 pub mod fmi2;
+pub mod fmi3;
 pub mod handles;
 pub mod info;
 pub mod instance;

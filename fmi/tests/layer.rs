@@ -1,154 +1,17 @@
-//! The generic FMI layer on a toy model that knows nothing of legs: the state
-//! machine, argument checks, handles, status escalation, panic safety and FMU states.
+//! The FMI 2.0 layer on a toy model that knows nothing of legs: the state machine,
+//! argument checks, handles, status escalation, panic safety and FMU states.
+
+mod toy;
 
 use std::ffi::{CStr, CString, c_char};
-use std::sync::{Mutex, OnceLock};
+use std::sync::Mutex;
 
+use quadleg_fmi::Model;
 use quadleg_fmi::fmi2::api;
 use quadleg_fmi::fmi2::ffi::{
     CallbackFunctions, Component, ComponentEnvironment, FmiString, Status,
 };
-use quadleg_fmi::{
-    Access, Bound, Capabilities, Causality, DefaultExperiment, EnumType, Enumeration, Error,
-    Header, Log, LogCategory, Model, ModelInfo, Range, RealAttributes, Result, Value, Variable,
-};
-use serde::{Deserialize, Serialize};
-
-/// y = x · t. Stepping with x = 13 panics, as a bug inside a model would; x = 5
-/// warns, x = 7 discards and x = 666 is fatal.
-#[derive(Clone, Serialize, Deserialize)]
-struct Toy {
-    x: f64,
-    t: f64,
-    mode: Mode,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-enum Mode {
-    Slow = 1,
-    Fast = 2,
-}
-
-impl Enumeration for Mode {
-    const TYPE_NAME: &'static str = "Mode";
-    const DESCRIPTION: &'static str = "how fast";
-    fn all() -> &'static [Self] {
-        &[Self::Slow, Self::Fast]
-    }
-    fn code(self) -> i32 {
-        self as i32
-    }
-    fn item_name(self) -> &'static str {
-        match self {
-            Self::Slow => "slow",
-            Self::Fast => "fast",
-        }
-    }
-    fn item_description(self) -> &'static str {
-        "a mode"
-    }
-}
-
-impl Model for Toy {
-    fn info() -> &'static ModelInfo<Self> {
-        static INFO: OnceLock<ModelInfo<Toy>> = OnceLock::new();
-        INFO.get_or_init(|| {
-            let x_range = Range {
-                min: None,
-                max: Some(Bound {
-                    value: 1000.0,
-                    inclusive: false,
-                }),
-            };
-            ModelInfo::new(
-                Header {
-                    model_name: "Toy",
-                    model_identifier: "Toy",
-                    description: "y = x t",
-                    version: "1",
-                    generation_tool: "test".into(),
-                    capabilities: Capabilities {
-                        can_handle_variable_communication_step_size: true,
-                        can_get_and_set_fmu_state: true,
-                        can_serialize_fmu_state: true,
-                        can_be_instantiated_only_once_per_process: false,
-                    },
-                    log_categories: LogCategory::LAYER.to_vec(),
-                    units: vec![],
-                    enums: vec![EnumType::of::<Mode>()],
-                    default_experiment: DefaultExperiment {
-                        start_time: 0.0,
-                        stop_time: 1.0,
-                        step_size: 0.1,
-                    },
-                },
-                vec![
-                    Variable::new(
-                        "x",
-                        Causality::Parameter,
-                        "x",
-                        Value::Real(
-                            RealAttributes {
-                                range: x_range,
-                                ..RealAttributes::default()
-                            },
-                            Access::read_write(|m: &mut Toy| m.x, |m, v| m.x = v).checked(
-                                |v: &f64| {
-                                    if *v < 0.0 {
-                                        Err("x must not be negative".into())
-                                    } else {
-                                        Ok(())
-                                    }
-                                },
-                            ),
-                        ),
-                    )
-                    .tunable(),
-                    Variable::new(
-                        "y",
-                        Causality::Output,
-                        "y",
-                        Value::Real(
-                            RealAttributes::default(),
-                            Access::read(|m: &mut Toy| Ok(m.x * m.t)),
-                        ),
-                    ),
-                    Variable::new(
-                        "mode",
-                        Causality::Parameter,
-                        "mode",
-                        Value::enumeration::<Mode>(|m: &mut Toy| m.mode, |m, v| m.mode = v),
-                    ),
-                ],
-            )
-        })
-    }
-    fn new() -> Self {
-        Self {
-            x: 1.0,
-            t: 0.0,
-            mode: Mode::Slow,
-        }
-    }
-    fn setup_experiment(&mut self, start: f64, _stop: Option<f64>) -> Result {
-        self.t = start;
-        Ok(())
-    }
-    fn exit_initialization(&mut self, _: &mut Log) -> Result {
-        Ok(())
-    }
-    fn do_step(&mut self, _time: f64, step: f64, log: &mut Log) -> Result {
-        match self.x {
-            13.0 => panic!("unlucky x"),
-            5.0 => log.warn("x is five"),
-            7.0 => return Err(Error::discard("seven is not a step")),
-            666.0 => return Err(Error::fatal("the beast")),
-            _ => {}
-        }
-        self.t += step;
-        Ok(())
-    }
-}
+use toy::Toy;
 
 static LOG: Mutex<Vec<(String, Status, String)>> = Mutex::new(Vec::new());
 
@@ -624,7 +487,12 @@ fn the_description_is_typed_and_reads_back() {
     let xml = Toy::info().xml();
     let md = quadleg_fmi::fmi2::xml::parse(&xml).unwrap();
     assert_eq!(md.guid, Toy::info().guid());
-    assert_eq!(md.model_variables.variables.len(), 3);
+    assert_eq!(
+        md.model_variables.variables.len(),
+        12,
+        "every element a scalar"
+    );
+    assert_eq!(md.model_variables.variables[3].name, "gain[1]");
     assert_eq!(
         md.model_variables.variables[2].element,
         quadleg_fmi::fmi2::xml::Element::Integer {
