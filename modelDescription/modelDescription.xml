@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadLegController" guid="{895a95dd-3e27-53d1-980f-d513550a7693}" description="SMC, TJ and ATJ trajectory tracking for a 3-DOF quadruped leg (Shojaei, Rahmanei and Sadati), with an optional embedded RK4 plant" version="0.1.0" generationTool="quadleg 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuadLegController" guid="{ae446f85-59a9-5cc5-b1cb-1237a3b47a3a}" description="SMC, TJ and ATJ trajectory tracking for a 3-DOF quadruped leg (Shojaei, Rahmanei and Sadati), with an optional embedded RK4 plant" version="0.1.0" generationTool="quadleg 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="QuadLegController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -428,6 +428,9 @@
     </ScalarVariable>
     <ScalarVariable name="telemetry_failures" valueReference="116" causality="output" variability="discrete" initial="calculated" description="Telemetry samples that could not be published since instantiation (the first failure is also logged as a warning)">
       <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="io_delay" valueReference="117" causality="parameter" variability="fixed" initial="exact" description="Torque delay in control periods: 0 holds tau_k over [t_k, t_k+1]; 1 holds tau_k-1 there (zero over the first period), as a computation delay or a Jacobi co-simulation master does">
+      <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -86,7 +86,9 @@ impl Metrics {
         self.last_q = *q;
     }
 
-    /// Records the torque held from the last observation until the next.
+    /// Records the torque held from the last observation until the next: the one
+    /// the plant applies, which with an I/O delay is not the command just computed.
+    /// The energy is each period's work under it, and the peak torque its maximum.
     #[inline]
     pub fn apply(&mut self, tau: &Vec3) {
         self.peak_torque = self.peak_torque.sup(&tau.abs());

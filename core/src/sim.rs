@@ -27,7 +27,9 @@ pub struct Sample {
     pub p_d: Vec3,
     /// e = p_d − p.
     pub e: Vec3,
-    /// The torque computed at t_k and held until t_{k+1} (zero before it is computed).
+    /// The torque the controller computed from this sample: its command τ_k (zero
+    /// before it is computed). With `io_delay` = 0 it is held over [t_k, t_{k+1}];
+    /// with `io_delay` = 1, over [t_{k+1}, t_{k+2}] (see [`ClosedLoop::applied`]).
     pub tau: Vec3,
     pub kp: Vec3,
     pub kd: Vec3,
@@ -37,6 +39,17 @@ pub struct Sample {
 ///
 /// This is the one control tick: the study, and the FMU in every plant mode, go
 /// through [`ClosedLoop::tick`]; only the port differs.
+///
+/// **I/O delay** (`Config::io_delay`). With 0, τ_k, computed from the sample at
+/// t_k, is handed to the port and held over [t_k, t_{k+1}]. With 1, the port holds
+/// τ_{k−1} over [t_k, t_{k+1}], and zero over the first period: a robot's
+/// computation delay, or a Jacobi co-simulation master, which gives the plant the
+/// controller's output from the step before. The controller still computes τ_k from
+/// the sample at t_k, and [`Sample::tau`] is still τ_k, the command; the metrics
+/// take the torque actually held (the energy is each period's work under it).
+/// Every port gets the delay: the embedded and shm plants hold the delayed torque;
+/// a port measured from outside ignores the torque, so there `io_delay` = 1 says
+/// that the host applies `tau` one period late, and the energy counts it so.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ClosedLoop<P = Plant> {
     pub period: f64,
@@ -50,6 +63,13 @@ pub struct ClosedLoop<P = Plant> {
     pub sample: Sample,
     /// Whether `sample` has been observed; false while a port awaits its measurement.
     pub observed: bool,
+    /// Control periods between a torque's sample and the period it is held over (0 or 1).
+    pub io_delay: u32,
+    /// With `io_delay` = 1, the torque computed at the last tick, to be held over
+    /// the next period; zero before the first tick. Unused with `io_delay` = 0.
+    pub pending: Vec3,
+    /// The torque the port held over the last period (zero before the first tick).
+    pub applied: Vec3,
 }
 
 /// Checks that the leg can reach the desired path at every control instant.
@@ -104,6 +124,9 @@ impl<P: PlantPort> ClosedLoop<P> {
             metrics: Metrics::default(),
             sample: Sample::default(),
             observed: false,
+            io_delay: config.io_delay,
+            pending: Vec3::zeros(),
+            applied: Vec3::zeros(),
         };
         if this.port.measured_at_start() {
             this.observe(0);
@@ -133,10 +156,10 @@ impl<P: PlantPort> ClosedLoop<P> {
     }
 
     /// One control period: observe t_k if the port's state arrived from outside,
-    /// τ_k from the sample at t_k, the port holds it to t_{k+1}, and observe t_{k+1}
-    /// when the port already knows it.
+    /// τ_k from the sample at t_k, the port holds τ_k (or, with `io_delay` = 1,
+    /// τ_{k−1}) to t_{k+1}, and observe t_{k+1} when the port already knows it.
     ///
-    /// Returns the completed sample at t_k, now with its torque and gains.
+    /// Returns the completed sample at t_k, now with its torque τ_k and gains.
     #[inline]
     pub fn tick(&mut self) -> Result<Sample, Error> {
         if !self.observed {
@@ -144,8 +167,13 @@ impl<P: PlantPort> ClosedLoop<P> {
         }
         let mut done = self.sample;
         let Command { tau, kp, kd } = self.controller.step(done.t, &done.q, &done.qd)?;
-        self.metrics.apply(&tau);
-        let advanced = self.port.advance(&tau, self.period)?;
+        let applied = match self.io_delay {
+            0 => tau,
+            _ => std::mem::replace(&mut self.pending, tau),
+        };
+        self.metrics.apply(&applied);
+        let advanced = self.port.advance(&applied, self.period)?;
+        self.applied = applied;
         (done.tau, done.kp, done.kd) = (tau, kp, kd);
         match advanced {
             Advanced::Measured => self.observe(done.k + 1),

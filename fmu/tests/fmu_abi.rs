@@ -93,10 +93,20 @@ fn every_parameter_is_an_fmu_variable_and_its_docs_table_is_current() {
 fn the_scenario_and_the_fmu_share_each_range() {
     use quadleg::config::params::{Field, PARAMS};
     for p in PARAMS {
+        // A whole-number parameter's nearest outside values are whole numbers.
+        let below = if matches!(p.field, Field::Count(_)) {
+            1.0
+        } else {
+            1e-3
+        };
         let outside: Vec<f64> = [
-            p.range
-                .min
-                .map(|b| if b.inclusive { b.value - 1e-3 } else { b.value }),
+            p.range.min.map(|b| {
+                if b.inclusive {
+                    b.value - below
+                } else {
+                    b.value
+                }
+            }),
             p.range
                 .max
                 .map(|b| if b.inclusive { b.value + 1.0 } else { b.value }),
@@ -108,6 +118,9 @@ fn the_scenario_and_the_fmu_share_each_range() {
         for x in outside {
             let mut config = Config::default();
             let mut c = config.clone();
+            // A negative count cannot be in a Config (its field is unsigned); the
+            // scenario loader refuses it by the same range (core's io_delay test).
+            let representable = !(matches!(p.field, Field::Count(_)) && x < 0.0);
             match p.field {
                 Field::Real(get) => *get(&mut c) = x,
                 Field::Count(get) => *get(&mut c) = x.max(0.0) as u32,
@@ -115,8 +128,10 @@ fn the_scenario_and_the_fmu_share_each_range() {
                 Field::Link(get) => *get(&mut c.leg.links[0]) = x,
             }
             config = c;
-            let e = config.validate().unwrap_err().to_string();
-            assert!(e.contains("must lie in"), "{}: {x}: {e}", p.key);
+            if representable {
+                let e = config.validate().unwrap_err().to_string();
+                assert!(e.contains("must lie in"), "{}: {x}: {e}", p.key);
+            }
             let fmu = Instance::new("range").unwrap();
             let refused = match p.field {
                 Field::Count(_) => fmu.set_integer(&fmi, x as i32),

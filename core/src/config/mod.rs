@@ -16,6 +16,18 @@ pub mod params;
 pub struct Config {
     /// Control period T in s (zero-order hold).
     pub control_period: f64,
+    /// Control periods between the sample a torque is computed from and the period
+    /// it is held over: 0 or 1 ([`crate::ClosedLoop`] applies it).
+    ///
+    /// - 0: τ_k, computed from the sample at t_k, is held over [t_k, t_{k+1}].
+    /// - 1: the torque held over [t_k, t_{k+1}] is τ_{k−1}, and zero over the first
+    ///   period: a robot's computation delay, or a Jacobi co-simulation master
+    ///   (libcosim), which hands the plant the controller's output from the step
+    ///   before (zero before its first step).
+    ///
+    /// A scenario's negative value is refused by its range, like any other.
+    #[serde(with = "io_delay")]
+    pub io_delay: u32,
     /// Initial foot deviation Δ from the path's start, in m (MODEL.md §5).
     pub initial_deviation: Vec3,
     /// The nominal leg; the controllers' model and, scaled by the uncertainty, the plant.
@@ -31,6 +43,7 @@ impl Default for Config {
     fn default() -> Self {
         Self {
             control_period: 1e-3,
+            io_delay: 0,
             initial_deviation: Vec3::from(quadleg_plant::leg::NOMINAL_DEVIATION),
             leg: Leg::default(),
             plant: PlantConfig::default(),
@@ -164,6 +177,32 @@ impl SmcConfig {
     /// The switching gain K = η + F_un (paper eq. 11 at equality).
     pub fn switching_gain(&self) -> Vec3 {
         self.eta + self.uncertainty_bound
+    }
+}
+
+/// `io_delay` read as any integer, so that a negative one is refused by the
+/// parameter's range, in the same words as [`Config::validate`], instead of by the
+/// type ("expected u32"). Written as an i64 too, so that every format (postcard in
+/// the FMU's state) reads back what it wrote.
+mod io_delay {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer, de::Error as _};
+
+    use super::params::Param;
+
+    #[allow(clippy::trivially_copy_pass_by_ref)] // serde's `with` passes a reference
+    pub fn serialize<S: Serializer>(value: &u32, s: S) -> Result<S::Ok, S::Error> {
+        i64::from(*value).serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<u32, D::Error> {
+        let value = i64::deserialize(d)?;
+        u32::try_from(value).map_err(|_| {
+            let p = Param::by_key("io_delay");
+            D::Error::custom(format!(
+                "invalid parameter `{}` = {value}: must lie in {}",
+                p.key, p.range
+            ))
+        })
     }
 }
 

@@ -198,6 +198,11 @@ pub const PARAMS: &[Param] = &[
     p("smc.boundary_layer", "smc.Phi", ("rad/s", None), POSITIVE,
       "SMC boundary layer Phi of tanh(s / Phi)",
       Field::Real(|c| &mut c.smc.boundary_layer)),
+    // Appended after the FMU's earlier variables, so their value references stay.
+    p("io_delay", "io_delay", ("1", None),
+      Range { min: closed(0.0), max: closed(1.0) },
+      "Torque delay in control periods: 0 holds tau_k over [t_k, t_k+1]; 1 holds tau_k-1 there (zero over the first period), as a computation delay or a Jacobi co-simulation master does",
+      Field::Count(|c| &mut c.io_delay)),
 ];
 
 impl Param {

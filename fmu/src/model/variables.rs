@@ -459,6 +459,8 @@ fn build() -> Vec<Var> {
             Access::read(|m: &mut Fmu| Ok(i32::try_from(m.telemetry_failures).unwrap_or(i32::MAX))),
         ),
     ));
+    // Added for the torque's I/O delay; appended to keep earlier value references stable.
+    v.extend(param("io_delay"));
     v
 }
 
