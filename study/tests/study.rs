@@ -227,6 +227,20 @@ fn bad_scenarios_fail_with_a_clear_error_and_no_output() {
         "{e}"
     );
 
+    for bad in ["2", "-1"] {
+        let e = fails_with(
+            &format!("io-delay{bad}"),
+            &SMALL.replace(
+                "[model.path]",
+                &format!("[model]\nio_delay = {bad}\n[model.path]"),
+            ),
+        );
+        assert!(
+            e.contains(&format!("`io_delay` = {bad}")) && e.contains("must lie in [0, 1]"),
+            "{e}"
+        );
+    }
+
     let e = fails_with("nan", &format!("{SMALL}[model.atj]\nzeta = nan\n"));
     assert!(e.contains("atj.zeta") && e.contains("finite"), "{e}");
 
@@ -361,5 +375,119 @@ fn csv_series_round_trip_exactly() {
             }
         }
     }
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+/// [`SMALL`] in half the time (t_a = 0.2 s, t_f = 0.5 s): still every run the
+/// five claims need.
+fn tiny() -> String {
+    SMALL.replace("duration = 1.0", "duration = 0.5\naccel_time = 0.2")
+}
+
+/// The report's one extra table: the five claims on the same cases with one period
+/// of I/O delay, from runs that really had it; the study's own runs are unchanged.
+#[test]
+fn the_report_has_the_claims_with_one_period_of_delay() {
+    use quadleg_study::ControllerKind::{ATJ, SMC, TJ};
+    let scenario = Scenario::from_toml(&tiny(), "tiny").unwrap();
+    assert_eq!(scenario.model.io_delay, 0);
+    let study = run_study(&scenario, false).unwrap();
+    let d = &study.delayed;
+    assert!(d.extra_runs && d.io_delay == 1);
+    assert_eq!(d.results.runs.len(), study.results.runs.len());
+    assert_eq!(d.claims.len(), 5);
+    assert!(d.claims.iter().all(|c| c.holds.is_some()), "{:?}", d.claims);
+    let mut delayed_scenario = scenario.clone();
+    delayed_scenario.model.io_delay = 1;
+    // The nominal runs, run alone with and without the delay, are the study's.
+    let case = scenario.cases()[1];
+    assert_eq!(case.deviation_mm, scenario.nominal_deviation_mm);
+    for kind in [SMC, TJ, ATJ] {
+        let own = quadleg_study::study::run_case(&scenario, kind, &case, false).unwrap();
+        let delayed =
+            quadleg_study::study::run_case(&delayed_scenario, kind, &case, false).unwrap();
+        assert_eq!(study.results.nominal(kind), Some(&own.record), "{kind}");
+        assert_eq!(
+            d.results.nominal(kind),
+            Some(&delayed.record),
+            "{kind} delayed"
+        );
+        assert_ne!(own.record.energy, delayed.record.energy, "{kind}");
+    }
+    // The series are the study's own runs only.
+    assert_eq!(study.runs.len(), 12);
+    assert!(study.runs.iter().all(|r| !r.samples.is_empty()));
+
+    let report = output::report(&study);
+    let at = report
+        .find("## The claims with 1 period of I/O delay")
+        .expect("the delay section");
+    assert!(
+        at < report.find("## Nominal run").unwrap(),
+        "after the claims"
+    );
+    let table: Vec<&str> = report[at..]
+        .lines()
+        .skip_while(|l| !l.starts_with("| # |"))
+        .take_while(|l| l.starts_with('|'))
+        .collect();
+    assert_eq!(
+        table[0],
+        "| # | claim | verdict, io_delay = 0 | verdict, io_delay = 1 | the numbers with io_delay = 1 |"
+    );
+    assert_eq!(table.len(), 2 + 5, "head, rule and the five claims");
+    for (row, (own, delayed)) in table[2..].iter().zip(study.claims.iter().zip(&d.claims)) {
+        let cells: Vec<&str> = row.split(" | ").collect();
+        assert_eq!(cells[0], format!("| {}", own.id));
+        let word = |c: &quadleg_study::study::claims::Claim| match c.holds {
+            Some(true) => "**holds**",
+            _ => "**does not hold**",
+        };
+        assert_eq!((cells[2], cells[3]), (word(own), word(delayed)), "{row}");
+        assert!(cells[4].chars().any(|c| c.is_ascii_digit()), "{row}");
+    }
+    // The delayed TJ nominal energy is in the table as measured.
+    let tj = d.results.nominal(TJ).unwrap();
+    assert!(
+        table[3].contains(&format!("{:.4}", tj.energy)),
+        "{}",
+        table[3]
+    );
+}
+
+/// A scenario may set `io_delay = 1`: the study runs it, and its delay table is its
+/// own runs, equal to the delayed runs of the same scenario without it.
+#[test]
+fn a_scenario_with_one_period_of_delay_runs() {
+    let dir = temp_dir("io-delay");
+    let text = tiny().replace("[model.path]", "[model]\nio_delay = 1\n[model.path]");
+    let scenario = dir.join("delayed.toml");
+    fs::write(&scenario, &text).unwrap();
+    let out = dir.join("results");
+    let o = study(&out, &scenario);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["scenario"]["model"]["io_delay"], 1);
+    assert_eq!(summary["claims_with_io_delay"]["extra_runs"], false);
+    assert_eq!(summary["claims_with_io_delay"]["claims"], summary["claims"]);
+    let report = fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        report.contains("these are the study's own runs"),
+        "{report}"
+    );
+
+    // The same numbers as the delayed runs of the scenario without the delay.
+    let undelayed = run_study(&Scenario::from_toml(&tiny(), "tiny").unwrap(), false).unwrap();
+    let runs: Vec<serde_json::Value> = serde_json::from_value(summary["runs"].clone()).unwrap();
+    let energies: Vec<f64> = runs.iter().map(|r| r["energy"].as_f64().unwrap()).collect();
+    let want: Vec<f64> = undelayed
+        .delayed
+        .results
+        .runs
+        .iter()
+        .map(|r| r.energy)
+        .collect();
+    assert_eq!(energies, want, "the CLI ran the delayed model");
     fs::remove_dir_all(&dir).unwrap();
 }

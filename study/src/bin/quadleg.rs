@@ -71,14 +71,25 @@ fn run(cli: Cli) -> Result<(), quadleg_study::Error> {
                     (start.elapsed() - ran).as_secs_f64(),
                     out.display()
                 );
+                let verdict = |c: &study::claims::Claim| match c.holds {
+                    Some(true) => "holds",
+                    Some(false) => "does not hold",
+                    None => "not evaluated",
+                };
                 for c in &result.claims {
-                    let verdict = match c.holds {
-                        Some(true) => "holds",
-                        Some(false) => "does not hold",
-                        None => "not evaluated",
-                    };
-                    eprintln!("  claim {}: {verdict} — {}", c.id, c.text);
+                    eprintln!("  claim {}: {} — {}", c.id, verdict(c), c.text);
                 }
+                let delayed: Vec<String> = result
+                    .delayed
+                    .claims
+                    .iter()
+                    .map(|c| format!("{} {}", c.id, verdict(c)))
+                    .collect();
+                eprintln!(
+                    "  with io_delay = {}: claim {}",
+                    result.delayed.io_delay,
+                    delayed.join(", ")
+                );
                 eprintln!("  report: {}", out.join("report.md").display());
             }
             Ok(())

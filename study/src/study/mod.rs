@@ -8,5 +8,5 @@ pub mod results;
 pub mod runner;
 pub mod scenario;
 
-pub use runner::{Study, run_case, run_study, run_study_with};
+pub use runner::{Delayed, Study, run_case, run_study, run_study_with};
 pub use scenario::Scenario;

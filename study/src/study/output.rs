@@ -130,6 +130,11 @@ fn write_texts(study: &Study, dir: &FsPath) -> Result<(), Error> {
         "units": "SI (m, kg, s, rad, N·m, J); mass_uncertainty as a fraction; deviation_mm in mm",
         "runs": study.results.runs,
         "claims": study.claims,
+        "claims_with_io_delay": {
+            "io_delay": study.delayed.io_delay,
+            "extra_runs": study.delayed.extra_runs,
+            "claims": study.delayed.claims,
+        },
         "scenario": study.scenario,
     });
     let text = serde_json::to_string_pretty(&summary).map_err(|e| Error::Config(e.to_string()))?;
@@ -246,6 +251,112 @@ fn gains_table(md: &mut String, study: &Study) {
     md.push('\n');
 }
 
+/// One claim's deciding numbers, in a table cell, read from its evidence.
+fn claim_numbers(c: &Claim) -> String {
+    if c.holds.is_none() {
+        return format!(
+            "needs {}",
+            c.evidence["not_evaluated"].as_str().unwrap_or("more runs")
+        );
+    }
+    let e = &c.evidence;
+    let num = |v: &serde_json::Value| v.as_f64().unwrap_or(f64::NAN);
+    let trio = |v: &serde_json::Value, scale: f64, digits: usize| {
+        ["SMC", "TJ", "ATJ"]
+            .map(|k| format!("{:.digits$}", num(&v[k]) * scale))
+            .join(" / ")
+    };
+    match c.id {
+        1 => format!(
+            "‖overshoot‖ TJ {:.3} mm, ATJ {:.3} mm",
+            num(&e["overshoot_norm_m"]["TJ"]) * 1e3,
+            num(&e["overshoot_norm_m"]["ATJ"]) * 1e3
+        ),
+        2 => format!(
+            "RMSE norm SMC / TJ / ATJ {} mm; energy {} J",
+            trio(&e["rmse_norm_m"], 1e3, 3),
+            trio(&e["energy_J"], 1.0, 4)
+        ),
+        3 => format!(
+            "RMSE gap {:.1} % of TJ's; energy TJ {:.4} J, ATJ {:.4} J",
+            num(&e["rmse_gap_relative"]) * 100.0,
+            num(&e["energy_J"]["TJ"]),
+            num(&e["energy_J"]["ATJ"])
+        ),
+        4 => format!(
+            "RMSE-norm spread over the deviations SMC / TJ / ATJ {} mm",
+            trio(&e["rmse_norm_spread_m"], 1e3, 3)
+        ),
+        5 => {
+            let ratios = |k: &str| {
+                e["rmse_ratio_to_nominal"][k]
+                    .as_array()
+                    .map(|rows| {
+                        rows.iter()
+                            .filter(|r| num(&r["u"]) > 0.0 && num(&r["u"]) <= 0.25 + 1e-9)
+                            .map(|r| format!("{:.2}", num(&r["rmse_ratio"])))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    })
+                    .unwrap_or_default()
+            };
+            let us = e["rmse_ratio_to_nominal"]["SMC"]
+                .as_array()
+                .map(|rows| {
+                    rows.iter()
+                        .map(|r| num(&r["u"]))
+                        .filter(|u| *u > 0.0 && *u <= 0.25 + 1e-9)
+                        .map(|u| format!("{:.0}", u * 100.0))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                })
+                .unwrap_or_default();
+            format!(
+                "RMSE ratio to nominal at u = {us} %: SMC {}; TJ {}; ATJ {}",
+                ratios("SMC"),
+                ratios("TJ"),
+                ratios("ATJ")
+            )
+        }
+        _ => String::new(),
+    }
+}
+
+/// The one table of the claims with one period of I/O delay, beside the study's own.
+fn delay_table(md: &mut String, study: &Study) {
+    let d = &study.delayed;
+    let own = study.scenario.model.io_delay;
+    let _ = writeln!(
+        md,
+        "## The claims with {} period of I/O delay\n\nThe same {} runs with `io_delay = {}`: the torque held over each control period is the one the controller computed a period earlier (zero over the first), as a robot's computation delay or a Jacobi co-simulation master (libcosim) applies it. The controller, the plant and the rules are unchanged; the energy is the work of the torque held.{}\n",
+        d.io_delay,
+        d.results.runs.len(),
+        d.io_delay,
+        if d.extra_runs {
+            ""
+        } else {
+            " The scenario sets this delay itself, so these are the study's own runs."
+        }
+    );
+    let _ = writeln!(
+        md,
+        "| # | claim | verdict, io_delay = {own} | verdict, io_delay = {} | the numbers with io_delay = {} |\n|---|---|---|---|---|",
+        d.io_delay, d.io_delay
+    );
+    for (c, delayed) in study.claims.iter().zip(&d.claims) {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} |",
+            c.id,
+            c.text,
+            verdict(c),
+            verdict(delayed),
+            claim_numbers(delayed)
+        );
+    }
+    md.push('\n');
+}
+
 /// The Markdown report: claims first, then each figure with the numbers behind it.
 pub fn report(study: &Study) -> String {
     let r = &study.results;
@@ -278,6 +389,7 @@ pub fn report(study: &Study) -> String {
             verdict(c)
         );
     }
+    delay_table(&mut md, study);
 
     md.push_str("## Nominal run (Figs. 6 and 7)\n\n");
     let _ = writeln!(

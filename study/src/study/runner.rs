@@ -10,12 +10,29 @@ use crate::Error;
 use crate::control::ControllerKind;
 use crate::sim::{ClosedLoop, Sample};
 
-/// A finished study: every run with its time series, the summary and the verdicts.
+/// A finished study: every run with its time series, the summary and the verdicts,
+/// and the same claims with one period of I/O delay.
 #[derive(Clone, Debug)]
 pub struct Study {
     pub scenario: Scenario,
     pub results: StudyResults,
     pub runs: Vec<Run>,
+    pub claims: Vec<Claim>,
+    pub delayed: Delayed,
+}
+
+/// The I/O delay the study's second set of claims is evaluated with.
+pub const DELAY: u32 = 1;
+
+/// The study's cases again with `io_delay` = [`DELAY`]: the same (case, controller)
+/// pairs, metrics only (no series, no CSV), and the five claims on them.
+#[derive(Clone, Debug)]
+pub struct Delayed {
+    pub io_delay: u32,
+    /// Whether these are extra runs; false when the scenario itself has the delay,
+    /// and these are the study's own runs.
+    pub extra_runs: bool,
+    pub results: StudyResults,
     pub claims: Vec<Claim>,
 }
 
@@ -59,17 +76,29 @@ pub fn run_study(scenario: &Scenario, progress: bool) -> Result<Study, Error> {
 
 /// [`run_study`], handing each run to `done` on its worker thread as soon as it
 /// finishes (the study command writes its CSV there, beside the runs still going).
+///
+/// The runs with `io_delay` = [`DELAY`] (unless the scenario has it already) go in
+/// the same parallel batch; they keep no series and are not handed to `done`.
 pub fn run_study_with(
     scenario: &Scenario,
     progress: bool,
     done: impl Fn(&Run) -> Result<(), Error> + Sync,
 ) -> Result<Study, Error> {
     let kinds = scenario.controller_kinds()?;
-    let jobs: Vec<(Case, ControllerKind)> = scenario
+    let pairs: Vec<(Case, ControllerKind)> = scenario
         .cases()
         .into_iter()
         .flat_map(|case| kinds.iter().map(move |&k| (case, k)))
         .collect();
+    let mut delayed_scenario = scenario.clone();
+    delayed_scenario.model.io_delay = DELAY;
+    let extra_runs = scenario.model.io_delay != DELAY;
+    // The study's own runs first, then the delayed ones: (scenario, case, kind, own).
+    let mut jobs: Vec<(&Scenario, Case, ControllerKind, bool)> =
+        pairs.iter().map(|&(c, k)| (scenario, c, k, true)).collect();
+    if extra_runs {
+        jobs.extend(pairs.iter().map(|&(c, k)| (&delayed_scenario, c, k, false)));
+    }
     let bar = if progress {
         ProgressBar::new(jobs.len() as u64).with_style(
             ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} runs {elapsed}")
@@ -80,34 +109,56 @@ pub fn run_study_with(
         ProgressBar::hidden()
     };
     bar.set_prefix("study");
-    let runs: Vec<Run> = jobs
+    let mut all: Vec<Run> = jobs
         .par_iter()
-        .map(|(case, kind)| {
-            let run = run_case(scenario, *kind, case, true).map_err(|e| {
+        .map(|&(scenario, case, kind, own)| {
+            let run = run_case(scenario, kind, &case, own).map_err(|e| {
                 Error::Config(format!(
-                    "{kind} run with deviation {:?} mm and mass uncertainty {}: {e}",
-                    case.deviation_mm, case.mass_uncertainty
+                    "{kind} run with deviation {:?} mm, mass uncertainty {} and io_delay {}: {e}",
+                    case.deviation_mm, case.mass_uncertainty, scenario.model.io_delay
                 ))
             });
             bar.inc(1);
             let run = run?;
-            done(&run)?;
+            if own {
+                done(&run)?;
+            }
             Ok::<_, Error>(run)
         })
         .collect::<Result<_, _>>()?;
     bar.finish_and_clear();
-    let results = StudyResults {
-        controllers: kinds,
+    let extra = all.split_off(pairs.len());
+    let runs = all;
+    let results_of = |runs: &[Run]| StudyResults {
+        controllers: kinds.clone(),
         nominal_deviation_mm: scenario.nominal_deviation_mm,
         deviation_sweep_mm: scenario.deviation_sweep_mm.clone(),
         mass_sweep: scenario.mass_sweep.clone(),
         runs: runs.iter().map(|r| r.record.clone()).collect(),
     };
+    let results = results_of(&runs);
     let claims = claims::evaluate(&results);
+    let delayed = if extra_runs {
+        let results = results_of(&extra);
+        Delayed {
+            io_delay: DELAY,
+            extra_runs,
+            claims: claims::evaluate(&results),
+            results,
+        }
+    } else {
+        Delayed {
+            io_delay: DELAY,
+            extra_runs,
+            results: results.clone(),
+            claims: claims.clone(),
+        }
+    };
     Ok(Study {
         scenario: scenario.clone(),
         results,
         runs,
         claims,
+        delayed,
     })
 }
