@@ -65,14 +65,15 @@ def libcosim_run(ssp_path):
     assert ex.simulate_until(target_time=STEPS * MS)
     plant_mode = last.last_integer_values(c, [cref["plant"]])[0]
     # From step 1: libcosimpy drops the last sample when asked from step 0.
-    columns = [series.time_series_real_samples(idx, ref, from_step=1, sample_count=STEPS) for idx, ref in watched]
+    # Each is (time points, step numbers, values).
+    columns = [series.time_series_real_samples(idx, ref, from_step=1, sample_count=STEPS)[2] for idx, ref in watched]
     metrics = dict(zip(["rmse_norm", "energy"], last.last_real_values(c, [cref["rmse_norm"], cref["energy"]])))
     return plant_mode, columns, metrics
 
 
-def embedded_run(slave, io_delay, steps=STEPS):
+def embedded_run(slave, io_delay, steps=STEPS, controller="ATJ"):
     """The controller FMU's embedded loop, step by step: q(t_k+1) and τ_k after step k."""
-    s = slave(f"embedded-delay-{io_delay}").start(ints={"controller": CODES["ATJ"], "io_delay": io_delay})
+    s = slave(f"embedded-delay-{io_delay}").start(ints={"controller": CODES[controller], "io_delay": io_delay})
     q, tau = [], []
     for k in range(steps):
         s.fmu.doStep(k * 1e-3, 1e-3)
@@ -130,13 +131,14 @@ def fmpy_ssp(ssp_path, steps, controller="ATJ"):
 
 def test_fmpy_ssp_measures_q_equal_zero_first(ssp_path, slave):
     """fmpy's master starts every connection at 0.0 and exchanges nothing during
-    initialization: the controller's first measurement is q = 0, not q(0)."""
-    result = fmpy_ssp(ssp_path, steps=1)
+    initialization: the controller's first measurement is q = 0, not q(0).
+    (TJ: ATJ's first torque is zero whatever it measures, its gains starting at 0.)"""
+    result = fmpy_ssp(ssp_path, steps=1, controller="TJ")
     first = [result[f"controller.tau[{i}]"][0] for i in (1, 2, 3)]
-    probe = slave("probe").start(ints={"controller": CODES["ATJ"], "plant": 2})
+    probe = slave("probe").start(ints={"controller": CODES["TJ"], "plant": 2})
     probe.fmu.doStep(0.0, 1e-3)  # q_meas, qd_meas at their start value 0
     assert first == probe.get(*TAU)
-    _, tau, _ = embedded_run(slave, io_delay=1, steps=1)
+    _, tau, _ = embedded_run(slave, io_delay=1, steps=1, controller="TJ")
     assert first != tau[0], "the delayed loop's first torque answers q(0)"
 
 

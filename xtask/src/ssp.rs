@@ -47,9 +47,21 @@ const RECORDED: [(&str, &[&str]); 2] = [
     (PLANT, &["p[1]", "p[2]", "p[3]"]),
 ];
 
-/// Values the system sets beyond the FMUs' own start values: the controller
-/// measures the plant FMU instead of running its embedded one.
-const OVERRIDES: [(&str, &str, &str); 1] = [(CONTROLLER, "plant", "external")];
+/// Values the system sets beyond the FMUs' own start values.
+enum Override {
+    /// An enumeration variable's item, by name.
+    Item(&'static str),
+    Integer(i32),
+}
+
+/// The controller measures the plant FMU instead of running its embedded one.
+/// Both masters that read SSPs here step Jacobi-style, which applies each torque
+/// one period late; `io_delay = 1` tells the controller so, and its `energy`
+/// then counts the torque the plant held (docs/system.md).
+const OVERRIDES: [(&str, &str, Override); 2] = [
+    (CONTROLLER, "plant", Override::Item("external")),
+    (CONTROLLER, "io_delay", Override::Integer(1)),
+];
 
 #[derive(Serialize)]
 #[serde(rename = "ssd:SystemStructureDescription")]
@@ -291,15 +303,21 @@ fn nominal_parameters(component: &str, md: &ModelDescription) -> Result<Vec<Para
             .iter()
             .find(|(c, name, _)| *c == component && *name == v.name)
         {
-            Some((_, _, item)) => ParameterValue::Integer {
+            Some((_, _, Override::Item(item))) => ParameterValue::Integer {
                 value: code(md, &v.name, item)?,
             },
+            Some((_, _, Override::Integer(value))) => ParameterValue::Integer { value: *value },
             None => value,
         };
         out.push(Parameter {
             name: v.name.clone(),
             value,
         });
+    }
+    for (c, name, _) in &OVERRIDES {
+        if *c == component && !out.iter().any(|p| p.name == *name) {
+            return Err(format!("{component} has no parameter {name} to set"));
+        }
     }
     Ok(out)
 }
