@@ -125,6 +125,7 @@ pub fn param<M: 'static>(key: &str, config: fn(&mut M) -> &mut Config) -> Vec<Va
                         ),
                     ),
                 )
+                .element(p.fmi, i, 3, p.description)
             })
             .collect(),
         Field::Link(get) => (0..3)
@@ -141,6 +142,7 @@ pub fn param<M: 'static>(key: &str, config: fn(&mut M) -> &mut Config) -> Vec<Va
                         ),
                     ),
                 )
+                .element(p.fmi, i, 3, format!("{}, per link", p.description))
             })
             .collect(),
     }

@@ -12,7 +12,9 @@ use std::time::{Duration, Instant};
 
 use quadleg::model::LegController;
 use quadleg_fmi::Model;
-use quadleg_fmi::fmi2::ffi::{CallbackFunctions, Component, FmiString, FmuState, Status, ValueReference};
+use quadleg_fmi::fmi2::ffi::{
+    CallbackFunctions, Component, FmiString, FmuState, Status, ValueReference,
+};
 
 use quadleg_testkit::host::abi::*;
 

@@ -114,6 +114,7 @@ impl Model for LegPlant {
 }
 
 quadleg_fmi::export_fmi2!(LegPlant);
+quadleg_fmi::export_fmi3!(LegPlant);
 
 /// `modelDescription.xml` for the FMU.
 pub fn model_description() -> String {

@@ -56,6 +56,7 @@ fn output3(
                     Access::read(move |m: &mut LegPlant| Ok(get(&m.view()?)[i])),
                 ),
             )
+            .element(name, i, 3, what)
         })
         .collect()
 }
@@ -74,6 +75,12 @@ fn build() -> Vec<Var> {
                     real("N.m", None, Range::ANY),
                     Access::read_write(move |m: &mut LegPlant| m.tau[i], move |m, x| m.tau[i] = x),
                 ),
+            )
+            .element(
+                "tau",
+                i,
+                3,
+                "Joint torques, held over the next communication step",
             )
         })
         .collect();

@@ -6,6 +6,7 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
+mod fmi3;
 mod package;
 mod ssp;
 
@@ -280,5 +281,6 @@ fn fmu() -> Result<PathBuf> {
     let controller = built.first().expect("the controller is built first");
     let out = controller.fmu.clone();
     ssp::write(&root(), &built)?;
+    fmi3::write(&root(), &built)?;
     Ok(out)
 }

@@ -1,6 +1,7 @@
 //! `quadleg-fmu-files --out DIR`: writes the FMU's generated files into DIR —
-//! `modelDescription.xml`, `documentation/index.html` and `parameters.md` — for
-//! `cargo xtask fmu`, which packages them without building the study.
+//! `modelDescription.xml`, `documentation/index.html` and `parameters.md`, and the
+//! FMI 3.0 FMU's under `fmi3/` — for `cargo xtask fmu`, which packages them
+//! without building the study.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -22,7 +23,9 @@ fn main() -> ExitCode {
         ),
         ("parameters.md", quadleg::config::params::markdown()),
     ];
-    for (name, text) in files {
+    // The FMI 3.0 FMU's files, under fmi3/.
+    let fmi3 = quadleg_fmi::fmi3::files(quadleg::model::variables::info());
+    for (name, text) in files.into_iter().chain(fmi3) {
         let path = out.join(name);
         let written = path
             .parent()

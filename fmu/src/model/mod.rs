@@ -312,6 +312,7 @@ impl Model for LegController {
 }
 
 quadleg_fmi::export_fmi2!(LegController);
+quadleg_fmi::export_fmi3!(LegController);
 
 /// `modelDescription.xml` for the FMU.
 pub fn model_description() -> String {

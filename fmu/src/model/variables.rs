@@ -132,6 +132,7 @@ fn param(key: &str) -> Vec<Var> {
                         ),
                     ),
                 )
+                .element(p.fmi, i, 3, p.description)
             })
             .collect(),
         Field::Link(get) => (0..3)
@@ -148,6 +149,7 @@ fn param(key: &str) -> Vec<Var> {
                         ),
                     ),
                 )
+                .element(p.fmi, i, 3, format!("{}, per link", p.description))
             })
             .collect(),
     }
@@ -170,6 +172,12 @@ fn input3(
                     real(unit, Some(display), Range::ANY),
                     Access::read_write(move |m: &mut Fmu| get(m)[i], move |m, v| get(m)[i] = v),
                 ),
+            )
+            .element(
+                name,
+                i,
+                3,
+                format!("{what} of each joint (used when plant = external)"),
             )
         })
         .collect()
@@ -222,6 +230,7 @@ fn output3(
                     Access::read(move |m: &mut Fmu| Ok(get(&m.view()?)[i])),
                 ),
             )
+            .element(name, i, 3, what)
         })
         .collect()
 }

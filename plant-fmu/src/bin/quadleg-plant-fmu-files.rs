@@ -1,6 +1,6 @@
 //! `quadleg-plant-fmu-files --out DIR`: writes QuadLegPlant's generated files into
-//! DIR — `modelDescription.xml` and `documentation/index.html` — for `cargo xtask
-//! fmu`.
+//! DIR — `modelDescription.xml` and `documentation/index.html`, and the FMI 3.0
+//! FMU's under `fmi3/` — for `cargo xtask fmu`.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -24,7 +24,9 @@ fn main() -> ExitCode {
             quadleg_plant_fmu::docs::index_html(),
         ),
     ];
-    for (name, text) in files {
+    // The FMI 3.0 FMU's files, under fmi3/.
+    let fmi3 = quadleg_fmi::fmi3::files(quadleg_plant_fmu::variables::info());
+    for (name, text) in files.into_iter().chain(fmi3) {
         let path = out.join(name);
         let written = path
             .parent()
