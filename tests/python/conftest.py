@@ -31,6 +31,9 @@ QUADLEG = Path(os.environ.get("QUADLEG_BIN", ROOT / "target/release/quadleg"))
 PLANT = Path(os.environ.get("QUADLEG_PLANT", ROOT / "target/release/quadleg-plant"))
 BRIDGE = Path(os.environ.get("QUADLEG_BRIDGE", ROOT / "target/release/quadleg-bridge"))
 RUN = Path(os.environ.get("QUADLEG_RUN", ROOT / "target/release/quadleg-run"))
+# The FMI 3.0 FMUs, written by `cargo xtask fmu` under fmi3/ beside the FMI 2.0 ones.
+FMU3 = Path(os.environ.get("QUADLEG_FMU3", FMU.parent / "fmi3" / FMU.name))
+PLANT_FMU3 = FMU3.parent / "QuadLegPlant.fmu"
 # Written beside the controller FMU by `cargo xtask fmu`.
 PLANT_FMU = FMU.parent / "QuadLegPlant.fmu"
 SSP = FMU.parent / "QuadLegSystem.ssp"
@@ -51,6 +54,12 @@ NOMINAL_MM = [20.0, 4.0, -12.0]
 def fmu_path():
     assert FMU.is_file(), f"{FMU} is missing: run `cargo xtask fmu` first"
     return str(FMU)
+
+
+@pytest.fixture(scope="session")
+def fmu3_path():
+    assert FMU3.is_file(), f"{FMU3} is missing: run `cargo xtask fmu` first"
+    return str(FMU3)
 
 
 @pytest.fixture(scope="session")
