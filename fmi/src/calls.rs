@@ -342,7 +342,7 @@ fn new_state<M: Model, H: Host>(owner: Handle, snapshot: Snapshot<M>) -> Handle 
 ///
 /// # Safety
 /// `slot` must be NULL or point at one FMU-state pointer.
-pub unsafe fn get_state<M: Model, H: Host>(
+unsafe fn save<M: Model, H: Host>(
     c: Handle,
     core: &Core<M>,
     slot: *mut Handle,
@@ -371,7 +371,7 @@ pub unsafe fn get_state<M: Model, H: Host>(
 }
 
 /// Restores a saved state, lifecycle included.
-pub fn set_state<M: Model, H: Host>(core: &mut Core<M>, state: Handle, arg: &str) -> CallResult {
+fn restore<M: Model, H: Host>(core: &mut Core<M>, state: Handle, arg: &str) -> CallResult {
     require_states::<M>(false)?;
     core.snap = live_state::<M, H>(state, arg)?.clone();
     core.snap.model.state_restored();
@@ -382,7 +382,7 @@ pub fn set_state<M: Model, H: Host>(core: &mut Core<M>, state: Handle, arg: &str
 ///
 /// # Safety
 /// `slot` must be NULL or point at one FMU-state pointer.
-pub unsafe fn free_state<M: Model, H: Host>(slot: *mut Handle, arg: &str) -> CallResult {
+unsafe fn free<M: Model, H: Host>(slot: *mut Handle, arg: &str) -> CallResult {
     if slot.is_null() {
         return Err(Error::error(format!("`{arg}` is NULL")));
     }
@@ -446,7 +446,7 @@ fn deserialize<M: Model, H: Host>(c: Handle, format: &StateFormat, bytes: &[u8])
 ///
 /// # Safety
 /// `size` must be NULL or point at one size_t.
-pub unsafe fn serialized_size<M: Model, H: Host>(
+unsafe fn size_of_state<M: Model, H: Host>(
     format: &StateFormat,
     state: Handle,
     size: *mut usize,
@@ -464,7 +464,7 @@ pub unsafe fn serialized_size<M: Model, H: Host>(
 ///
 /// # Safety
 /// `out` must point at `size` writable bytes.
-pub unsafe fn serialize_into<M: Model, H: Host>(
+unsafe fn serialize_state<M: Model, H: Host>(
     format: &StateFormat,
     state: Handle,
     out: *mut u8,
@@ -488,7 +488,7 @@ pub unsafe fn serialize_into<M: Model, H: Host>(
 /// # Safety
 /// `bytes` must point at `size` bytes; `state` must be NULL or point at one
 /// FMU-state pointer.
-pub unsafe fn deserialize_into<M: Model, H: Host>(
+unsafe fn deserialize_state<M: Model, H: Host>(
     c: Handle,
     format: &StateFormat,
     bytes: *const u8,
@@ -505,4 +505,108 @@ pub unsafe fn deserialize_into<M: Model, H: Host>(
     // SAFETY: non-NULL pointer to one FMU-state pointer.
     unsafe { *state = ptr };
     Ok(Code::Ok)
+}
+
+/// The FMU-state functions of both standards, each inside the guard: `function`
+/// is the layer's row, `format` its spelling and serialized header.
+pub mod state {
+    use super::*;
+
+    /// Saves the instance into `*slot`: a new state, or one handed out before.
+    ///
+    /// # Safety
+    /// `slot` must be NULL or point at one FMU-state pointer.
+    pub unsafe fn get<M: Model, H: Host>(
+        c: Handle,
+        function: &Function,
+        format: &StateFormat,
+        slot: *mut Handle,
+    ) -> Code {
+        // SAFETY: as the caller promises.
+        guard::<M, H>(c, function, |_, core| unsafe {
+            save::<M, H>(c, core, slot, format.argument)
+        })
+    }
+
+    /// Restores a saved state, lifecycle included.
+    pub fn set<M: Model, H: Host>(
+        c: Handle,
+        function: &Function,
+        format: &StateFormat,
+        state: Handle,
+    ) -> Code {
+        guard::<M, H>(c, function, |_, core| {
+            restore::<M, H>(core, state, format.argument)
+        })
+    }
+
+    /// Frees `*slot` and sets it to NULL; NULL is freed already.
+    ///
+    /// # Safety
+    /// `slot` must be NULL or point at one FMU-state pointer.
+    pub unsafe fn free<M: Model, H: Host>(
+        c: Handle,
+        function: &Function,
+        format: &StateFormat,
+        slot: *mut Handle,
+    ) -> Code {
+        // SAFETY: as the caller promises.
+        guard::<M, H>(c, function, |_, _| unsafe {
+            super::free::<M, H>(slot, format.argument)
+        })
+    }
+
+    /// Writes the serialized size of `state` into `*size`.
+    ///
+    /// # Safety
+    /// `size` must be NULL or point at one size_t.
+    pub unsafe fn size<M: Model, H: Host>(
+        c: Handle,
+        function: &Function,
+        format: &StateFormat,
+        state: Handle,
+        size: *mut usize,
+    ) -> Code {
+        // SAFETY: as the caller promises.
+        guard::<M, H>(c, function, |_, _| unsafe {
+            size_of_state::<M, H>(format, state, size)
+        })
+    }
+
+    /// Serializes `state` into the host's buffer of `size` bytes.
+    ///
+    /// # Safety
+    /// `out` must point at `size` writable bytes.
+    pub unsafe fn serialize<M: Model, H: Host>(
+        c: Handle,
+        function: &Function,
+        format: &StateFormat,
+        state: Handle,
+        out: *mut u8,
+        size: usize,
+    ) -> Code {
+        // SAFETY: as the caller promises.
+        guard::<M, H>(c, function, |_, _| unsafe {
+            serialize_state::<M, H>(format, state, out, size)
+        })
+    }
+
+    /// Deserializes `size` bytes into a new state of `c`, stored in `*state`.
+    ///
+    /// # Safety
+    /// `bytes` must point at `size` bytes; `state` must be NULL or point at one
+    /// FMU-state pointer.
+    pub unsafe fn deserialize<M: Model, H: Host>(
+        c: Handle,
+        function: &Function,
+        format: &StateFormat,
+        bytes: *const u8,
+        size: usize,
+        state: *mut Handle,
+    ) -> Code {
+        // SAFETY: as the caller promises.
+        guard::<M, H>(c, function, |_, _| unsafe {
+            deserialize_state::<M, H>(c, format, bytes, size, state)
+        })
+    }
 }

@@ -339,25 +339,21 @@ fn state_format<M: Model>() -> StateFormat<'static> {
 /// # Safety
 /// `state` must be NULL or point at one fmi2FMUstate.
 pub unsafe fn get_fmu_state<M: Model>(c: Component, state: *mut FmuState) -> Status {
-    guard::<M>(c, &f::GET_FMU_STATE, |_, core| {
-        // SAFETY: as the caller promises.
-        unsafe { calls::get_state::<M, Host>(c, core, state, "FMUstate") }
-    })
+    // SAFETY: as the caller promises.
+    unsafe { calls::state::get::<M, Host>(c, &f::GET_FMU_STATE, &state_format::<M>(), state) }
+        .into()
 }
 
 pub fn set_fmu_state<M: Model>(c: Component, state: FmuState) -> Status {
-    guard::<M>(c, &f::SET_FMU_STATE, |_, core| {
-        calls::set_state::<M, Host>(core, state, "FMUstate")
-    })
+    calls::state::set::<M, Host>(c, &f::SET_FMU_STATE, &state_format::<M>(), state).into()
 }
 
 /// # Safety
 /// `state` must be NULL or point at one fmi2FMUstate.
 pub unsafe fn free_fmu_state<M: Model>(c: Component, state: *mut FmuState) -> Status {
-    guard::<M>(c, &f::FREE_FMU_STATE, |_, _| {
-        // SAFETY: as the caller promises.
-        unsafe { calls::free_state::<M, Host>(state, "FMUstate") }
-    })
+    // SAFETY: as the caller promises.
+    unsafe { calls::state::free::<M, Host>(c, &f::FREE_FMU_STATE, &state_format::<M>(), state) }
+        .into()
 }
 
 /// # Safety
@@ -367,10 +363,10 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
     state: FmuState,
     size: *mut usize,
 ) -> Status {
-    guard::<M>(c, &f::SERIALIZED_FMU_STATE_SIZE, |_, _| {
-        // SAFETY: as the caller promises.
-        unsafe { calls::serialized_size::<M, Host>(&state_format::<M>(), state, size) }
-    })
+    let format = state_format::<M>();
+    // SAFETY: as the caller promises.
+    unsafe { calls::state::size::<M, Host>(c, &f::SERIALIZED_FMU_STATE_SIZE, &format, state, size) }
+        .into()
 }
 
 /// # Safety
@@ -381,10 +377,11 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     out: *mut Byte,
     size: usize,
 ) -> Status {
-    guard::<M>(c, &f::SERIALIZE_FMU_STATE, |_, _| {
-        // SAFETY: the host promises `size` writable bytes.
-        unsafe { calls::serialize_into::<M, Host>(&state_format::<M>(), state, out.cast(), size) }
-    })
+    let format = state_format::<M>();
+    let function = &f::SERIALIZE_FMU_STATE;
+    // SAFETY: as the caller promises.
+    unsafe { calls::state::serialize::<M, Host>(c, function, &format, state, out.cast(), size) }
+        .into()
 }
 
 /// # Safety
@@ -395,12 +392,11 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     size: usize,
     state: *mut FmuState,
 ) -> Status {
-    guard::<M>(c, &f::DE_SERIALIZE_FMU_STATE, |_, _| {
-        // SAFETY: as the caller promises.
-        unsafe {
-            calls::deserialize_into::<M, Host>(c, &state_format::<M>(), bytes.cast(), size, state)
-        }
-    })
+    let format = state_format::<M>();
+    let function = &f::DE_SERIALIZE_FMU_STATE;
+    // SAFETY: as the caller promises.
+    unsafe { calls::state::deserialize::<M, Host>(c, function, &format, bytes.cast(), size, state) }
+        .into()
 }
 
 /// A function whose capability the layer declares absent: log why, return fmi2Error.

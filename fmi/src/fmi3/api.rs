@@ -563,25 +563,21 @@ fn state_format<M: Model>() -> StateFormat<'static> {
 /// # Safety
 /// `state` must be NULL or point at one fmi3FMUState.
 pub unsafe fn get_fmu_state<M: Model>(c: Instance, state: *mut FmuState) -> Status {
-    guard::<M>(c, &f::GET_FMU_STATE, |_, core| {
-        // SAFETY: as the caller promises.
-        unsafe { calls::get_state::<M, Host>(c, core, state, "FMUState") }
-    })
+    // SAFETY: as the caller promises.
+    unsafe { calls::state::get::<M, Host>(c, &f::GET_FMU_STATE, &state_format::<M>(), state) }
+        .into()
 }
 
 pub fn set_fmu_state<M: Model>(c: Instance, state: FmuState) -> Status {
-    guard::<M>(c, &f::SET_FMU_STATE, |_, core| {
-        calls::set_state::<M, Host>(core, state, "FMUState")
-    })
+    calls::state::set::<M, Host>(c, &f::SET_FMU_STATE, &state_format::<M>(), state).into()
 }
 
 /// # Safety
 /// `state` must be NULL or point at one fmi3FMUState.
 pub unsafe fn free_fmu_state<M: Model>(c: Instance, state: *mut FmuState) -> Status {
-    guard::<M>(c, &f::FREE_FMU_STATE, |_, _| {
-        // SAFETY: as the caller promises.
-        unsafe { calls::free_state::<M, Host>(state, "FMUState") }
-    })
+    // SAFETY: as the caller promises.
+    unsafe { calls::state::free::<M, Host>(c, &f::FREE_FMU_STATE, &state_format::<M>(), state) }
+        .into()
 }
 
 /// # Safety
@@ -591,10 +587,10 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
     state: FmuState,
     size: *mut usize,
 ) -> Status {
-    guard::<M>(c, &f::SERIALIZED_FMU_STATE_SIZE, |_, _| {
-        // SAFETY: as the caller promises.
-        unsafe { calls::serialized_size::<M, Host>(&state_format::<M>(), state, size) }
-    })
+    let format = state_format::<M>();
+    // SAFETY: as the caller promises.
+    unsafe { calls::state::size::<M, Host>(c, &f::SERIALIZED_FMU_STATE_SIZE, &format, state, size) }
+        .into()
 }
 
 /// # Safety
@@ -605,10 +601,10 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     out: *mut Byte,
     size: usize,
 ) -> Status {
-    guard::<M>(c, &f::SERIALIZE_FMU_STATE, |_, _| {
-        // SAFETY: the host promises `size` writable bytes.
-        unsafe { calls::serialize_into::<M, Host>(&state_format::<M>(), state, out, size) }
-    })
+    let format = state_format::<M>();
+    let function = &f::SERIALIZE_FMU_STATE;
+    // SAFETY: as the caller promises.
+    unsafe { calls::state::serialize::<M, Host>(c, function, &format, state, out, size) }.into()
 }
 
 /// # Safety
@@ -619,10 +615,10 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     size: usize,
     state: *mut FmuState,
 ) -> Status {
-    guard::<M>(c, &f::DESERIALIZE_FMU_STATE, |_, _| {
-        // SAFETY: as the caller promises.
-        unsafe { calls::deserialize_into::<M, Host>(c, &state_format::<M>(), bytes, size, state) }
-    })
+    let format = state_format::<M>();
+    let function = &f::DESERIALIZE_FMU_STATE;
+    // SAFETY: as the caller promises.
+    unsafe { calls::state::deserialize::<M, Host>(c, function, &format, bytes, size, state) }.into()
 }
 
 /// A function whose capability the description declares absent: log why, return
