@@ -1002,3 +1002,162 @@ fn the_description_declares_arrays_time_and_enumerations() {
     let page = fmi3::documentation(Toy::info());
     assert!(page.contains("Simulink") && page.contains("<code>gain</code></td><td>4</td>"));
 }
+
+/// A small seeded generator, so a failing sequence replays.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        self.0
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+    fn real(&mut self) -> f64 {
+        [
+            0.0,
+            0.1,
+            0.25,
+            1.0,
+            5.0,
+            7.0,
+            11.0,
+            -1.0,
+            1e300,
+            f64::NAN,
+            f64::INFINITY,
+        ][self.below(11)]
+    }
+}
+
+/// Random calls with random arguments and handles (live, freed, states, NULL,
+/// made up, FMI 2.0 ones) answer a status and never crash or hang. Buffers are
+/// always as long as the host claims: the host's own promises are kept.
+#[test]
+fn random_call_sequences_are_answered() {
+    for seed in 1..=20u64 {
+        let mut rng = Rng(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15));
+        let mut live: Vec<Instance> = (0..3)
+            .map(|_| instantiate_with(false, false, &[]).0)
+            .collect();
+        let mut states: Vec<FmuState> = Vec::new();
+        let mut freed: Vec<Instance> = Vec::new();
+        let two = fmi2_instance();
+        let mut junk = 0u64;
+        let made_up: Instance = (&mut junk as *mut u64).cast();
+        for step in 0..400 {
+            let handle = |rng: &mut Rng,
+                          live: &[Instance],
+                          states: &[FmuState],
+                          freed: &[Instance]|
+             -> Instance {
+                match rng.below(6) {
+                    0..=2 if !live.is_empty() => live[rng.below(live.len())],
+                    3 if !states.is_empty() => states[rng.below(states.len())],
+                    4 if !freed.is_empty() => freed[rng.below(freed.len())],
+                    5 => two,
+                    _ => [std::ptr::null_mut(), made_up][rng.below(2)],
+                }
+            };
+            let c = handle(&mut rng, &live, &states, &freed);
+            let vrs: Vec<u32> = (0..rng.below(4)).map(|_| rng.below(12) as u32).collect();
+            let n = rng.below(12);
+            let mut reals = [0.0f64; 16];
+            for x in reals.iter_mut() {
+                *x = rng.real();
+            }
+            let mut ints = [0i64; 16];
+            for x in ints.iter_mut() {
+                *x = rng.below(5) as i64 - 1;
+            }
+            // SAFETY: every buffer holds at least the count passed with it; the
+            // handles are anything a careless host might pass, which the layer
+            // must look up before touching.
+            let status = unsafe {
+                match rng.below(16) {
+                    0 => fmi3EnterInitializationMode(
+                        c,
+                        rng.below(2) as u8,
+                        rng.real(),
+                        rng.real(),
+                        rng.below(2) as u8,
+                        rng.real(),
+                    ),
+                    1 => fmi3ExitInitializationMode(c),
+                    2 | 3 => {
+                        let (mut a, mut b, mut e, mut t) = (0, 0, 0, 0.0);
+                        fmi3DoStep(
+                            c,
+                            rng.real(),
+                            rng.real(),
+                            TRUE,
+                            &mut a,
+                            &mut b,
+                            &mut e,
+                            &mut t,
+                        )
+                    }
+                    4 => fmi3Terminate(c),
+                    5 => fmi3Reset(c),
+                    6 => fmi3GetFloat64(c, vrs.as_ptr(), vrs.len(), reals.as_mut_ptr(), n),
+                    7 => fmi3SetFloat64(c, vrs.as_ptr(), vrs.len(), reals.as_ptr(), n),
+                    8 => fmi3SetInt64(c, vrs.as_ptr(), vrs.len(), ints.as_ptr(), n),
+                    9 => fmi3GetInt64(c, vrs.as_ptr(), vrs.len(), ints.as_mut_ptr(), n),
+                    10 => {
+                        let mut s: FmuState = handle(&mut rng, &live, &states, &freed);
+                        let status = fmi3GetFMUState(c, &mut s);
+                        if status == Status::Ok && !states.contains(&s) {
+                            states.push(s);
+                        }
+                        status
+                    }
+                    11 => fmi3SetFMUState(c, handle(&mut rng, &live, &states, &freed)),
+                    12 => {
+                        let s = handle(&mut rng, &live, &states, &freed);
+                        let mut size = 0;
+                        let mut bytes = vec![0u8; 4096];
+                        let status = fmi3SerializedFMUStateSize(c, s, &mut size);
+                        if status == Status::Ok && size <= bytes.len() {
+                            fmi3SerializeFMUState(c, s, bytes.as_mut_ptr(), size);
+                            let mut back: FmuState = std::ptr::null_mut();
+                            let target = handle(&mut rng, &live, &states, &freed);
+                            if fmi3DeserializeFMUState(target, bytes.as_ptr(), size, &mut back)
+                                == Status::Ok
+                            {
+                                states.push(back);
+                            }
+                        }
+                        status
+                    }
+                    13 => fmi3EnterEventMode(c),
+                    14 if !live.is_empty() && rng.below(4) == 0 => {
+                        let i = rng.below(live.len());
+                        let gone = live.swap_remove(i);
+                        fmi3FreeInstance(gone);
+                        // Its states went with it.
+                        freed.push(gone);
+                        freed.append(&mut states);
+                        live.push(instantiate_with(false, false, &[]).0);
+                        Status::Ok
+                    }
+                    _ => {
+                        let mut s = handle(&mut rng, &live, &states, &freed);
+                        let status = fmi3FreeFMUState(c, &mut s);
+                        states.retain(|x| *x != s || status != Status::Ok);
+                        status
+                    }
+                }
+            };
+            assert!(status <= Status::Fatal, "seed {seed}, step {step}");
+            states.retain(|s| quadleg_fmi::handles::is_live(*s as usize));
+        }
+        for c in live {
+            // SAFETY: ours to free.
+            unsafe { fmi3FreeInstance(c) };
+        }
+        fmi2::api::free_instance::<Toy>(two);
+    }
+}
