@@ -1161,3 +1161,53 @@ fn random_call_sequences_are_answered() {
         fmi2::api::free_instance::<Toy>(two);
     }
 }
+
+/// Arrays must be declared whole, in order, alike, and under names of their own:
+/// a table that is not is a programming error caught when it is built.
+#[test]
+fn ill_declared_arrays_are_refused_when_the_table_is_built() {
+    use quadleg_fmi::{Access, Causality, ModelInfo, RealAttributes, Value, Variable};
+    let element = |name: &str, index: usize, unit: Option<&'static str>| {
+        Variable::new(
+            format!("{name}[{}]", index + 1),
+            Causality::Parameter,
+            "an element",
+            Value::Real(
+                RealAttributes {
+                    unit,
+                    ..RealAttributes::default()
+                },
+                Access::read_write(|m: &mut Toy| m.x, |m, v| m.x = v),
+            ),
+        )
+        .element(name, index, 2, "an array")
+    };
+    let build = |variables: Vec<Variable<Toy>>| {
+        let header = Toy::info().header.clone();
+        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            ModelInfo::new(header, variables);
+        }))
+        .map_err(|e| e.downcast_ref::<String>().cloned().unwrap_or_default())
+    };
+    assert!(build(vec![element("a", 0, None), element("a", 1, None)]).is_ok());
+    let out_of_order = build(vec![element("a", 1, None), element("a", 0, None)]).unwrap_err();
+    assert!(
+        out_of_order.contains("must start with its element 0"),
+        "{out_of_order}"
+    );
+    let unlike = build(vec![element("a", 0, None), element("a", 1, Some("m"))]).unwrap_err();
+    assert!(
+        unlike.contains("differ in causality, variability, type, unit or range"),
+        "{unlike}"
+    );
+    let short = build(vec![element("a", 0, None)]).unwrap_err();
+    assert!(short.contains("fewer than 2 elements"), "{short}");
+    let twice = build(vec![
+        element("a", 0, None),
+        element("a", 1, None),
+        element("a", 0, None),
+        element("a", 1, None),
+    ])
+    .unwrap_err();
+    assert!(twice.contains("two variables are named `a`"), "{twice}");
+}
