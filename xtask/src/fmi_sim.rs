@@ -44,10 +44,24 @@ pub fn check(python: &Path, fmu: &Path) -> Result {
                 .env("DEBIAN_FRONTEND", "noninteractive"))?;
         }
         run(cargo()
-            .args(["install", "fmi-sim", "--locked", "--version", VERSION, "--root"])
+            .args([
+                "install",
+                "fmi-sim",
+                "--locked",
+                "--version",
+                VERSION,
+                "--root",
+            ])
             .arg(&prefix))?;
     }
-    run(cargo().args(["build", "--release", "--package", "quadleg-study", "--bin", "quadleg"]))?;
+    run(cargo().args([
+        "build",
+        "--release",
+        "--package",
+        "quadleg-study",
+        "--bin",
+        "quadleg",
+    ]))?;
     run(Command::new(python)
         .arg("tests/python/fmisim_study.py")
         .arg(&bin)

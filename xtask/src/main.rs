@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
 mod fmi3;
+mod fmi_sim;
 mod package;
 mod ssp;
 
@@ -21,6 +22,8 @@ commands:
   bench   every criterion benchmark, then fmpy's, the bridge's and the real-time benchmarks
   generate  rewrite the generated contracts: docs/ipc.md's tables, python/quadleg_ipc.py,
           modelDescription/ and docs/parameters.md
+  fmi-sim  the controller FMU under rust-fmi's fmi-sim against the study (installs
+          libclang-dev and fmi-sim on first use; not part of `test`)
   fuzz N  N seeded random FMI call sequences against the FMU, each in its own
           process (`cargo xtask test` runs 300)";
 
@@ -32,6 +35,7 @@ fn main() -> ExitCode {
         Some("fmu") => fmu().map(|path| println!("xtask: wrote {}", path.display())),
         Some("fuzz") => fuzz(args.get(1).map_or("5000", String::as_str)),
         Some("generate") => generate(),
+        Some("fmi-sim") => fmu().and_then(|fmu| fmi_sim::check(&venv()?, &fmu)),
         Some("-h" | "--help") => {
             println!("{USAGE}");
             Ok(())
