@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadLegController" guid="{f6ac2cc0-56ae-58c8-a20a-36bce30b626c}" description="SMC, TJ and ATJ trajectory tracking for a 3-DOF quadruped leg (Shojaei, Rahmanei and Sadati), with an optional embedded RK4 plant" version="0.1.0" generationTool="quadleg 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuadLegController" guid="{21899338-c4d6-543c-88cd-5cec703f1dd9}" description="SMC, TJ and ATJ trajectory tracking for a 3-DOF quadruped leg (Shojaei, Rahmanei and Sadati), with an optional embedded RK4 plant" version="0.1.0" generationTool="quadleg 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="QuadLegController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -324,13 +324,13 @@
     <ScalarVariable name="qd_meas[3]" valueReference="81" causality="input" variability="continuous" description="Measured angular velocity of joint 3 (used when plant = external)">
       <Real unit="rad/s" displayUnit="deg/s" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="tau[1]" valueReference="82" causality="output" variability="continuous" initial="calculated" description="Torque held over the step just completed of joint 1">
+    <ScalarVariable name="tau[1]" valueReference="82" causality="output" variability="continuous" initial="calculated" description="Torque the controller computed at the start of the step just completed (with io_delay = 1 the plant holds it over the next period) of joint 1">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="tau[2]" valueReference="83" causality="output" variability="continuous" initial="calculated" description="Torque held over the step just completed of joint 2">
+    <ScalarVariable name="tau[2]" valueReference="83" causality="output" variability="continuous" initial="calculated" description="Torque the controller computed at the start of the step just completed (with io_delay = 1 the plant holds it over the next period) of joint 2">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="tau[3]" valueReference="84" causality="output" variability="continuous" initial="calculated" description="Torque held over the step just completed of joint 3">
+    <ScalarVariable name="tau[3]" valueReference="84" causality="output" variability="continuous" initial="calculated" description="Torque the controller computed at the start of the step just completed (with io_delay = 1 the plant holds it over the next period) of joint 3">
       <Real unit="N.m"/>
     </ScalarVariable>
     <ScalarVariable name="q[1]" valueReference="85" causality="output" variability="continuous" initial="calculated" description="Angle at the current communication point of joint 1">

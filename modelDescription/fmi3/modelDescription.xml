@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="QuadLegController" instantiationToken="{d557225e-3168-54b1-a597-ec276829538e}" description="SMC, TJ and ATJ trajectory tracking for a 3-DOF quadruped leg (Shojaei, Rahmanei and Sadati), with an optional embedded RK4 plant" version="0.1.0" generationTool="quadleg 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="QuadLegController" instantiationToken="{6ce13964-ad51-5199-bce4-1731ff7bff53}" description="SMC, TJ and ATJ trajectory tracking for a 3-DOF quadruped leg (Shojaei, Rahmanei and Sadati), with an optional embedded RK4 plant" version="0.1.0" generationTool="quadleg 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="QuadLegController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -159,7 +159,7 @@
     <Float64 name="qd_meas" valueReference="37" description="Measured angular velocity of each joint (used when plant = external)" causality="input" variability="continuous" unit="rad/s" displayUnit="deg/s" start="0 0 0">
       <Dimension start="3"/>
     </Float64>
-    <Float64 name="tau" valueReference="38" description="Torque held over the step just completed" causality="output" variability="continuous" initial="calculated" unit="N.m">
+    <Float64 name="tau" valueReference="38" description="Torque the controller computed at the start of the step just completed (with io_delay = 1 the plant holds it over the next period)" causality="output" variability="continuous" initial="calculated" unit="N.m">
       <Dimension start="3"/>
     </Float64>
     <Float64 name="q" valueReference="39" description="Angle at the current communication point" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg">

@@ -12,7 +12,8 @@ use quadleg_plant::kinematics::fk;
 use quadleg_plant::{Plant, State, Vec3};
 use serde::{Deserialize, Serialize};
 
-use quadleg_fmi::{Log, Model, ModelInfo, Number, Result as ModelResult};
+use quadleg_core::fmu::ticks_in_step;
+use quadleg_fmi::{Log, Model, ModelInfo, Result as ModelResult};
 
 use crate::config::Config;
 use crate::control::ControllerKind;
@@ -268,32 +269,14 @@ impl Model for LegController {
 
     fn do_step(&mut self, _time: f64, step: f64, log: &mut Log) -> ModelResult {
         let period = self.config.control_period;
-        let ratio = step / period;
         // First the bound, so that h = 1e300 is refused before anything else.
-        let too_long = ratio.is_nan() || ratio > f64::from(self.max_step_ticks) + 0.5;
-        if too_long {
-            return Err(format!(
-                "communicationStepSize = {} s is {} control periods of {} s; one step may take at most max_step_ticks = {} control periods",
-                Number(step),
-                Number(ratio),
-                Number(period),
-                self.max_step_ticks
-            )
-            .into());
-        }
-        let ticks = ratio.round();
-        if ticks < 1.0 || (ratio - ticks).abs() > 1e-6 * ratio.max(1.0) {
-            return Err(format!(
-                "communicationStepSize = {step} s is not a whole multiple of control_period = {period} s"
-            )
-            .into());
-        }
+        let ticks = ticks_in_step(step, period, self.max_step_ticks)?;
         self.view = None;
         self.sync_plant()?;
         let inputs = self.inputs;
         let controller = self.controller;
         let run = self.run.as_mut().ok_or("the FMU is not initialized")?;
-        for _ in 0..ticks as u64 {
+        for _ in 0..ticks {
             if let Port::External(measured) = &mut run.sim.port {
                 measured.state = inputs;
             }

@@ -10,7 +10,7 @@ use std::sync::OnceLock;
 
 use quadleg_fmi::{
     Access, Bound, Capabilities, Causality, DefaultExperiment, EnumType, Header, LogCategory,
-    ModelInfo, Range, RealAttributes, Unit, Value, Variable,
+    ModelInfo, Range, Value, Variable,
 };
 use quadleg_plant::Vec3;
 use quadleg_plant::ipc::LegName;
@@ -18,141 +18,24 @@ use quadleg_plant::ipc::LegName;
 use super::links::ShmSettings;
 use super::{LegController, PlantMode, View};
 use crate::ControllerKind;
-use crate::config::params::{self, Field, Param};
+use crate::config::Config;
+use crate::config::params;
+use quadleg_core::fmu::{self, real, units};
 
 type Fmu = LegController;
 type Var = Variable<Fmu>;
 
 const AXES: [&str; 3] = ["x", "y", "z"];
 
-/// The most control ticks one doStep may take, and the default: they bound a
-/// step's work whatever the host asks (h = 1e300 is refused, not run).
-pub const MAX_STEP_TICKS: i32 = 1_000_000;
-pub const DEFAULT_STEP_TICKS: i32 = 100_000;
+pub use quadleg_core::fmu::DEFAULT_STEP_TICKS;
 
-fn units() -> Vec<Unit> {
-    let u = |name, kg, m, s, rad, display: &[(&'static str, f64)]| Unit {
-        name,
-        kg,
-        m,
-        s,
-        rad,
-        display: display.to_vec(),
-    };
-    let deg = 180.0 / std::f64::consts::PI;
-    vec![
-        u("1", 0, 0, 0, 0, &[("%", 100.0)]),
-        u("m", 0, 1, 0, 0, &[("mm", 1000.0)]),
-        u("s", 0, 0, 1, 0, &[("ms", 1000.0)]),
-        u("1/s", 0, 0, -1, 0, &[]),
-        u("kg", 1, 0, 0, 0, &[("g", 1000.0)]),
-        u("kg.m2", 1, 2, 0, 0, &[]),
-        u("m/s2", 0, 1, -2, 0, &[]),
-        u("rad", 0, 0, 0, 1, &[("deg", deg)]),
-        u("rad/s", 0, 0, -1, 1, &[("deg/s", deg)]),
-        u("rad/s2", 0, 0, -2, 1, &[("deg/s2", deg)]),
-        u("N.m", 1, 2, -2, 0, &[]),
-        u("J", 1, 2, -2, 0, &[]),
-        u("N/m", 1, 0, -2, 0, &[]),
-        u("N.s/m", 1, 0, -1, 0, &[]),
-        u("N/m3", 1, -2, -2, 0, &[]),
-        u("N.s3/m3", 1, -2, 1, 0, &[]),
-    ]
+fn config(m: &mut Fmu) -> &mut Config {
+    &mut m.config
 }
 
-fn real(unit: &'static str, display_unit: Option<&'static str>, range: Range) -> RealAttributes {
-    RealAttributes {
-        unit: Some(unit),
-        display_unit,
-        range,
-    }
-}
-
-fn whole(min: i32, max: i32) -> Range {
-    let b = |v: i32| {
-        Some(Bound {
-            value: f64::from(v),
-            inclusive: true,
-        })
-    };
-    Range {
-        min: b(min),
-        max: b(max),
-    }
-}
-
-/// The FMU variables of one scenario parameter.
+/// The FMU variables of one scenario parameter, from the one table.
 fn param(key: &str) -> Vec<Var> {
-    let p: &'static Param = Param::by_key(key);
-    let attrs = || real(p.unit, p.display_unit, p.range);
-    let names = p.fmi_names();
-    match p.field {
-        Field::Real(get) => vec![Var::new(
-            p.fmi,
-            Causality::Parameter,
-            p.description,
-            Value::Real(
-                attrs(),
-                Access::read_write(
-                    move |m: &mut Fmu| *get(&mut m.config),
-                    move |m, v| *get(&mut m.config) = v,
-                ),
-            ),
-        )],
-        Field::Count(get) => {
-            vec![Var::new(
-                p.fmi,
-                Causality::Parameter,
-                p.description,
-                Value::Integer(
-                    p.range,
-                    Access::read_write(
-                        move |m: &mut Fmu| i32::try_from(*get(&mut m.config)).unwrap_or(i32::MAX),
-                        // The range checked v >= 1.
-                        move |m, v| *get(&mut m.config) = v.unsigned_abs(),
-                    ),
-                ),
-            )]
-        }
-        Field::Vec3(get) | Field::Joints(get) => (0..3)
-            .map(|i| {
-                let which = match p.field {
-                    Field::Joints(_) => format!("joint {}", i + 1),
-                    _ => format!("{} component", AXES[i]),
-                };
-                Var::new(
-                    names[i].clone(),
-                    Causality::Parameter,
-                    format!("{}, {which}", p.description),
-                    Value::Real(
-                        attrs(),
-                        Access::read_write(
-                            move |m: &mut Fmu| get(&mut m.config)[i],
-                            move |m, v| get(&mut m.config)[i] = v,
-                        ),
-                    ),
-                )
-                .element(p.fmi, i, 3, p.description)
-            })
-            .collect(),
-        Field::Link(get) => (0..3)
-            .map(|i| {
-                Var::new(
-                    names[i].clone(),
-                    Causality::Parameter,
-                    format!("{}, link {}", p.description, i + 1),
-                    Value::Real(
-                        attrs(),
-                        Access::read_write(
-                            move |m: &mut Fmu| *get(&mut m.config.leg.links[i]),
-                            move |m, v| *get(&mut m.config.leg.links[i]) = v,
-                        ),
-                    ),
-                )
-                .element(p.fmi, i, 3, format!("{}, per link", p.description))
-            })
-            .collect(),
-    }
+    fmu::param(key, config)
 }
 
 fn input3(
@@ -320,7 +203,7 @@ fn build() -> Vec<Var> {
         "tau",
         "N.m",
         None,
-        "Torque held over the step just completed",
+        "Torque the controller computed at the start of the step just completed (with io_delay = 1 the plant holds it over the next period)",
         Joint,
         |v| v.sample.tau,
     ));
@@ -450,15 +333,7 @@ fn build() -> Vec<Var> {
         |s| &mut s.spin,
     ));
     // Added for bounded work and visible telemetry loss.
-    v.push(Var::new(
-        "max_step_ticks",
-        Causality::Parameter,
-        "The most control periods one doStep may take; a longer step is an error, so every call returns in bounded time",
-        Value::Integer(
-            whole(1, MAX_STEP_TICKS),
-            Access::read_write(|m: &mut Fmu| m.max_step_ticks, |m, n| m.max_step_ticks = n),
-        ),
-    ));
+    v.push(fmu::max_step_ticks(|m: &mut Fmu| &mut m.max_step_ticks));
     v.push(Var::new(
         "telemetry_failures",
         Causality::Output,
