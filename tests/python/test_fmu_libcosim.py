@@ -5,12 +5,14 @@ from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
 from libcosimpy.CosimObserver import CosimObserver
 from libcosimpy.CosimSlave import CosimLocalSlave
 
-from conftest import study_run
+import pytest
+
+from conftest import CODES, study_run
 
 MS = 1_000_000  # libcosim counts time in nanoseconds
 
 
-def run(fmu_path, reals=None):
+def run(fmu_path, reals=None, ints=None):
     log_output_level(CosimLogLevel.WARNING)
     ex = CosimExecution.from_step_size(step_size=MS)
     idx = ex.add_local_slave(local_slave=CosimLocalSlave(fmu_path=fmu_path, instance_name="leg"))
@@ -18,6 +20,8 @@ def run(fmu_path, reals=None):
     refs = {v.name.decode(): v.reference for v in ex.slave_variables(idx)}
     for name, value in (reals or {}).items():
         assert ex.real_initial_value(slave_index=idx, variable_reference=refs[name], value=value)
+    for name, value in (ints or {}).items():
+        assert ex.integer_initial_value(slave_index=idx, variable_reference=refs[name], value=value)
     obs = CosimObserver.create_last_value()
     ex.add_observer(observer=obs)
     assert ex.simulate_until(target_time=3000 * MS)
@@ -26,11 +30,18 @@ def run(fmu_path, reals=None):
 
 
 def test_libcosim_instantiates_and_runs_the_fmu(fmu_path, study):
-    # libcosim ignores Enumeration variables, so the controller is the default, ATJ.
     values = run(fmu_path)
     ref = study_run(study, "ATJ")
     assert values["rmse_norm"] == ref["rmse_norm"]
     assert values["energy"] == ref["energy"]
+
+
+@pytest.mark.parametrize("controller", ["SMC", "TJ"])
+def test_libcosim_sets_the_controller(fmu_path, study, controller):
+    """libcosim drops FMI 2.0 Enumeration variables; the layer writes them as
+    Integer, so libcosim can choose the controller."""
+    values = run(fmu_path, ints={"controller": CODES[controller]})
+    assert values["rmse_norm"] == study_run(study, controller)["rmse_norm"]
 
 
 def test_libcosim_sets_parameters(fmu_path, study):
