@@ -124,21 +124,42 @@ def study_run(summary, controller, deviation_mm=NOMINAL_MM, mass=0.0):
     return runs[0]
 
 
+# fmpy's logger proxy (the C function that formats a message with vsnprintf, as FMI
+# Library does) forwards to ONE global Python logger: each addLoggerProxy call
+# replaces it. Registering a logger per instance would leave the proxy calling a
+# freed ctypes callback once that instance is collected, and the next FMU that logs
+# through any fmpy host in the process (simulate_fmu, simulate_ssp) would crash the
+# interpreter. So the proxy is installed once, for the session, around one
+# dispatcher that hands each message to the instance named by its
+# componentEnvironment.
+_LOGGERS = {}
+
+
+def _dispatch(env, instance, status, category, message):
+    record = _LOGGERS.get(env)
+    if record is not None:
+        record((status, category.decode(), message.decode()))
+
+
+_DISPATCH = fmi2CallbackLoggerTYPE(_dispatch)
+_PROXY = fmi2CallbackFunctions()
+_PROXY.logger = _DISPATCH
+addLoggerProxy(byref(_PROXY))
+_keys = iter(range(1, 1_000_000_000))
+
+
 class Slave:
     """An FMU2Slave with a logger that records (status, category, message)."""
 
     def __init__(self, md, unzipped, name="leg", guid=None):
         self.messages = []
-
-        def logger(env, instance, status, category, message):
-            self.messages.append((status, category.decode(), message.decode()))
-
+        key = next(_keys)
+        _LOGGERS[key] = self.messages.append
         cb = fmi2CallbackFunctions()
-        cb.logger = fmi2CallbackLoggerTYPE(logger)
+        cb.logger = _PROXY.logger  # the proxy, which formats, then calls _dispatch
         cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
         cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        # fmpy's proxy formats messages with vsnprintf, as FMI Library does.
-        addLoggerProxy(byref(cb))
+        cb.componentEnvironment = key
         self.callbacks = cb
         self.fmu = FMU2Slave(
             guid=guid or md.guid,
