@@ -12,6 +12,8 @@ pub mod integrate;
 pub mod ipc;
 pub mod kinematics;
 pub mod leg;
+#[cfg(feature = "urdf")]
+pub mod urdf;
 
 pub use error::Error;
 pub use integrate::{Plant, PlantConfig, State};
