@@ -21,7 +21,7 @@ commands:
           QuadLegSystem.ssp
   bench   every criterion benchmark, then fmpy's, the bridge's and the real-time benchmarks
   generate  rewrite the generated contracts: docs/ipc.md's tables, python/quadleg_ipc.py,
-          modelDescription/ and docs/parameters.md
+          urdf/quadleg_leg.urdf, modelDescription/ and docs/parameters.md
   fmi-sim  the controller FMU under rust-fmi's fmi-sim against the study (installs
           libclang-dev and fmi-sim on first use; not part of `test`)
   fuzz N  N seeded random FMI call sequences against the FMU, each in its own
@@ -96,7 +96,7 @@ fn test() -> Result {
     run(cargo().args(["test", "--workspace", "--release"]))?;
     processes(false)?;
     let python = venv()?;
-    debian(&[("stress-ng", "stress-ng")])?;
+    debian(&[("stress-ng", "stress-ng"), ("check_urdf", "liburdfdom-tools")])?;
     let target = fmu
         .parent()
         .and_then(Path::parent)
@@ -160,6 +160,8 @@ fn generate() -> Result {
             "quadleg-plant",
             "--test",
             "contracts",
+            "--test",
+            "urdf",
         ])
         .env("QUADLEG_REGENERATE", "1"))?;
     fmu().map(|_| ())
