@@ -1,5 +1,5 @@
-//! The study's figures (the paper's Figs. 6–9, torques and ATJ's gains), each written
-//! as SVG and as PNG from one description.
+//! The study's figures (the paper's Figs. 6–9, torques, ATJ's gains and a drawing of
+//! the leg), each written as SVG and as PNG from one description.
 //!
 //! Text is drawn with the DejaVu Sans font compiled into the binary (plotters'
 //! `ab_glyph` backend), so the PNGs need no system fonts.
@@ -9,6 +9,9 @@ use std::sync::Once;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
+
+use quadleg_plant::Leg;
+use quadleg_plant::kinematics::{Trig, arm_point};
 
 use super::results::Run;
 use super::runner::Study;
@@ -29,9 +32,11 @@ pub enum Style {
     LineWithMarkers,
 }
 
-/// One chart: lines over a numeric axis, or grouped bars over categories.
+/// One chart: lines over a numeric axis, lines to scale, or grouped bars over categories.
 pub enum Plot {
     Lines(Vec<Series>),
+    /// Lines drawn to scale, a metre as long across as up: a drawing of the leg.
+    Scene(Vec<Series>),
     Bars {
         categories: Vec<String>,
         /// One group per entry: (name, colour, one value per category).
@@ -85,6 +90,12 @@ fn register_font() {
 
 type DrawResult = Result<(), String>;
 
+/// A panel's margin, and the room for its x and y tick labels, in pixels.
+const MARGIN: u32 = 10;
+const X_LABELS: u32 = 40;
+const Y_LABELS: u32 = 70;
+const TITLE_FONT: (&str, u32) = ("sans-serif", 20);
+
 fn err<E: std::fmt::Display>(e: E) -> String {
     e.to_string()
 }
@@ -106,18 +117,50 @@ fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// Widens the ranges about their centres so that one unit spans as many pixels
+/// across as up in the panel's plotting area, as `draw_panel` lays it out.
+fn to_scale<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    title: &str,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+) -> Result<((f64, f64), (f64, f64)), String> {
+    let (w, h) = area.dim_in_pixel();
+    let (_, text_h) = area
+        .estimate_text_size(title, &TITLE_FONT.into_text_style(area))
+        .map_err(err)?;
+    // plotters puts the caption in min(h/2, 5) pixels of padding above and below.
+    let caption = text_h + 2 * (text_h / 2).min(5);
+    let width = w.saturating_sub(2 * MARGIN + Y_LABELS).max(1) as f64;
+    let height = h.saturating_sub(2 * MARGIN + X_LABELS + caption).max(1) as f64;
+    let per_pixel = ((x1 - x0) / width).max((y1 - y0) / height);
+    let widen = |lo: f64, hi: f64, pixels: f64| {
+        let mid = 0.5 * (lo + hi);
+        (
+            mid - 0.5 * per_pixel * pixels,
+            mid + 0.5 * per_pixel * pixels,
+        )
+    };
+    Ok((widen(x0, x1, width), widen(y0, y1, height)))
+}
+
 fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) -> DrawResult {
     let mut builder = ChartBuilder::on(area);
     builder
-        .caption(&panel.title, ("sans-serif", 20))
-        .margin(10)
-        .x_label_area_size(40)
-        .y_label_area_size(70);
+        .caption(&panel.title, TITLE_FONT)
+        .margin(MARGIN)
+        .x_label_area_size(X_LABELS)
+        .y_label_area_size(Y_LABELS);
     match &panel.plot {
-        Plot::Lines(series) => {
-            let (x0, x1) = bounds(series.iter().flat_map(|s| s.points.iter().map(|p| p.0)));
-            let (y0, y1) = bounds(series.iter().flat_map(|s| s.points.iter().map(|p| p.1)));
-            let mut chart = builder.build_cartesian_2d(x0..x1, y0..y1).map_err(err)?;
+        Plot::Lines(series) | Plot::Scene(series) => {
+            let mut x = bounds(series.iter().flat_map(|s| s.points.iter().map(|p| p.0)));
+            let mut y = bounds(series.iter().flat_map(|s| s.points.iter().map(|p| p.1)));
+            if matches!(panel.plot, Plot::Scene(_)) {
+                (x, y) = to_scale(area, &panel.title, x, y)?;
+            }
+            let mut chart = builder
+                .build_cartesian_2d(x.0..x.1, y.0..y.1)
+                .map_err(err)?;
             chart
                 .configure_mesh()
                 .x_desc(&panel.x_label)
@@ -151,12 +194,20 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) 
                             .map_err(err)?
                     }
                 };
-                anno.label(&s.name).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                });
+                // An unnamed series (one of several drawings of the leg) has no legend entry.
+                if !s.name.is_empty() {
+                    anno.label(&s.name).legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                    });
+                }
             }
             chart
                 .configure_series_labels()
+                // The hanging leg leaves its drawing's upper left empty.
+                .position(match panel.plot {
+                    Plot::Scene(_) => SeriesLabelPosition::UpperLeft,
+                    _ => SeriesLabelPosition::MiddleRight,
+                })
                 .label_font(("sans-serif", 14))
                 .background_style(WHITE.mix(0.85))
                 .border_style(BLACK)
@@ -227,7 +278,13 @@ impl Figure {
     /// Writes `<dir>/<stem>.svg` and `<dir>/<stem>.png`, the two in parallel.
     pub fn save(&self, dir: &FsPath) -> DrawResult {
         register_font();
-        let size = (560 * self.cols as u32, 400 * self.rows as u32);
+        // A drawing to scale of the hanging leg is taller than it is wide.
+        let cell = if self.panels.iter().any(|p| matches!(p.plot, Plot::Scene(_))) {
+            (560, 760)
+        } else {
+            (560, 400)
+        };
+        let size = (cell.0 * self.cols as u32, cell.1 * self.rows as u32);
         let svg = dir.join(format!("{}.svg", self.stem));
         let png = dir.join(format!("{}.png", self.stem));
         let (a, b) = rayon::join(
@@ -273,6 +330,9 @@ pub fn all(study: &Study) -> Vec<Figure> {
     let mut figures = Vec::new();
     if let Some(first) = nominal.first() {
         figures.push(path_figure(&nominal, first));
+        if let Some(run) = leg_run(study) {
+            figures.push(leg_figure(run, &study.scenario.model.leg));
+        }
         figures.push(history_figure(&nominal, first));
         figures.push(torque_figure(&nominal));
         if let Some(atj) = nominal
@@ -316,6 +376,95 @@ fn path_figure(nominal: &[&Run], first: &Run) -> Figure {
             x_label: "z, fore-aft (m)".into(),
             y_label: "x, up (m)".into(),
             plot: Plot::Lines(series),
+        }],
+    }
+}
+
+/// The run the leg's drawing shows: ATJ's nominal run, or the first controller's.
+pub fn leg_run(study: &Study) -> Option<&Run> {
+    let nominal = nominal_runs(study);
+    nominal
+        .iter()
+        .find(|r| r.record.controller == ControllerKind::ATJ)
+        .or(nominal.first())
+        .copied()
+}
+
+/// How many instants the leg's drawing shows, evenly spaced from t = 0 to t_f.
+pub const LEG_INSTANTS: usize = 8;
+
+/// The samples the leg is drawn at: [`LEG_INSTANTS`] of them, first and last included.
+pub fn leg_instants(run: &Run) -> Vec<usize> {
+    let last = run.samples.len().saturating_sub(1);
+    (0..LEG_INSTANTS)
+        .map(|i| (i * last + (LEG_INSTANTS - 1) / 2) / (LEG_INSTANTS - 1))
+        .collect()
+}
+
+/// The hip, joint 2, the knee and the foot in {0} at q: the leg as three sticks.
+pub fn leg_points(leg: &Leg, q: &nalgebra::Vector3<f64>) -> [nalgebra::Vector3<f64>; 4] {
+    let t = Trig::new(q);
+    let (l1, l2, l3) = (leg.l1(), leg.l2(), leg.l3());
+    [
+        nalgebra::Vector3::zeros(),
+        arm_point(l1, 0.0, 0.0, &t),
+        arm_point(l1, l2, 0.0, &t),
+        arm_point(l1, l2, l3, &t),
+    ]
+}
+
+/// The leg drawn to scale in the x–z plane (side view) at [`LEG_INSTANTS`] instants,
+/// light to dark as time goes on, with the foot's path and the desired one.
+fn leg_figure(run: &Run, leg: &Leg) -> Figure {
+    let kind = run.record.controller;
+    let instants = leg_instants(run);
+    let n = instants.len();
+    // The legs first, so that the paths are drawn over them.
+    let mut series: Vec<Series> = instants
+        .iter()
+        .enumerate()
+        .map(|(i, &k)| {
+            let s = &run.samples[k];
+            // From a pale to a dark slate blue as time goes on.
+            let f = i as f64 / (n.max(2) - 1) as f64;
+            let mix = |pale: f64, dark: f64| (pale + (dark - pale) * f).round() as u8;
+            let shade = RGBColor(mix(190.0, 25.0), mix(200.0, 45.0), mix(225.0, 110.0));
+            let name = if i == 0 || i + 1 == n {
+                format!("leg at t = {:.2} s", s.t)
+            } else {
+                String::new()
+            };
+            Series {
+                name,
+                color: shade,
+                points: leg_points(leg, &s.q).iter().map(|p| (p.z, p.x)).collect(),
+                style: Style::LineWithMarkers,
+            }
+        })
+        .collect();
+    series.extend([
+        Series {
+            name: "desired".into(),
+            color: DESIRED,
+            points: run.samples.iter().map(|s| (s.p_d.z, s.p_d.x)).collect(),
+            style: Style::Dashed,
+        },
+        Series {
+            name: format!("foot ({kind})"),
+            color: color(kind),
+            points: run.samples.iter().map(|s| (s.p.z, s.p.x)).collect(),
+            style: Style::Line,
+        },
+    ]);
+    Figure {
+        stem: "leg_nominal".into(),
+        rows: 1,
+        cols: 1,
+        panels: vec![Panel {
+            title: format!("The leg at {n} instants, side view to scale ({kind}, nominal)"),
+            x_label: "z, fore-aft (m)".into(),
+            y_label: "x, up (m)".into(),
+            plot: Plot::Scene(series),
         }],
     }
 }

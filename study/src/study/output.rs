@@ -251,6 +251,46 @@ fn gains_table(md: &mut String, study: &Study) {
     md.push('\n');
 }
 
+/// The leg's drawing and the numbers behind it: q, p and p_d at each instant drawn.
+fn leg_table(md: &mut String, study: &Study) {
+    let Some(run) = figures::leg_run(study) else {
+        return;
+    };
+    let kind = run.record.controller;
+    let _ = writeln!(
+        md,
+        "The leg itself in {kind}'s nominal run: links 2 and 3 as sticks from joint 2 through the knee to the foot, seen from the side (x up, z fore-aft) and drawn to scale, at {} instants from pale (t = 0) to dark (t_f). Link 1, the hip offset l1, runs along y, across the page, so it shows as the dot at the hip, with the foot's path and the desired one. The same links, frames and masses are `urdf/quadleg_leg.urdf`.\n\n| t (s) | q1 / q2 / q3 (rad) | foot p x / y / z (mm) | desired p_d x / y / z (mm) | \\|e\\| (mm) |\n|---|---|---|---|---|",
+        figures::LEG_INSTANTS
+    );
+    for k in figures::leg_instants(run) {
+        let s = &run.samples[k];
+        let _ = writeln!(
+            md,
+            "| {:.3} | {:.4} / {:.4} / {:.4} | {:.1} / {:.1} / {:.1} | {:.1} / {:.1} / {:.1} | {:.2} |",
+            s.t,
+            s.q.x,
+            s.q.y,
+            s.q.z,
+            s.p.x * 1e3,
+            s.p.y * 1e3,
+            s.p.z * 1e3,
+            s.p_d.x * 1e3,
+            s.p_d.y * 1e3,
+            s.p_d.z * 1e3,
+            s.e.norm() * 1e3
+        );
+    }
+    md.push('\n');
+    figure(
+        md,
+        "leg_nominal",
+        &format!(
+            "The leg at {} instants of {kind}'s nominal run, with the foot's path and the desired one",
+            figures::LEG_INSTANTS
+        ),
+    );
+}
+
 /// One claim's deciding numbers, in a table cell, read from its evidence.
 fn claim_numbers(c: &Claim) -> String {
     if c.holds.is_none() {
@@ -409,6 +449,7 @@ pub fn report(study: &Study) -> String {
         "fig6a_path_xz",
         "Fig. 6a: the foot path in the x–z plane",
     );
+    leg_table(&mut md, study);
     figure(
         &mut md,
         "fig6b_time_histories",
