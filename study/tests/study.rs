@@ -108,6 +108,7 @@ fn study_smoke_test_writes_every_file() {
         "fig9_rmse_vs_mass",
         "torques",
         "atj_gains",
+        "leg_nominal",
     ] {
         assert!(
             report.contains(&format!("figures/{stem}.png")),
@@ -160,7 +161,8 @@ fn study_results_agree_with_a_single_run() {
         same.record, single.record,
         "parallel and serial runs agree bit for bit"
     );
-    assert_eq!(output::expected_files(&study).len(), 2 + 12 + 14);
+    // summary.json and report.md, 12 CSVs, and 8 figures as SVG and PNG.
+    assert_eq!(output::expected_files(&study).len(), 2 + 12 + 16);
 }
 
 /// Runs the CLI on a scenario text and returns its stderr, checking it failed cleanly.

@@ -117,14 +117,17 @@ fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// An axis's range, low to high.
+type Range = (f64, f64);
+
 /// Widens the ranges about their centres so that one unit spans as many pixels
 /// across as up in the panel's plotting area, as `draw_panel` lays it out.
 fn to_scale<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     title: &str,
-    (x0, x1): (f64, f64),
-    (y0, y1): (f64, f64),
-) -> Result<((f64, f64), (f64, f64)), String> {
+    (x0, x1): Range,
+    (y0, y1): Range,
+) -> Result<(Range, Range), String> {
     let (w, h) = area.dim_in_pixel();
     let (_, text_h) = area
         .estimate_text_size(title, &TITLE_FONT.into_text_style(area))
@@ -393,9 +396,10 @@ pub fn leg_run(study: &Study) -> Option<&Run> {
 /// How many instants the leg's drawing shows, evenly spaced from t = 0 to t_f.
 pub const LEG_INSTANTS: usize = 8;
 
-/// The samples the leg is drawn at: [`LEG_INSTANTS`] of them, first and last included.
-pub fn leg_instants(run: &Run) -> Vec<usize> {
-    let last = run.samples.len().saturating_sub(1);
+/// Which of a run's `samples` the leg is drawn at: [`LEG_INSTANTS`] of them, evenly
+/// spaced, the first and the last included.
+pub fn leg_instants(samples: usize) -> Vec<usize> {
+    let last = samples.saturating_sub(1);
     (0..LEG_INSTANTS)
         .map(|i| (i * last + (LEG_INSTANTS - 1) / 2) / (LEG_INSTANTS - 1))
         .collect()
@@ -417,7 +421,7 @@ pub fn leg_points(leg: &Leg, q: &nalgebra::Vector3<f64>) -> [nalgebra::Vector3<f
 /// light to dark as time goes on, with the foot's path and the desired one.
 fn leg_figure(run: &Run, leg: &Leg) -> Figure {
     let kind = run.record.controller;
-    let instants = leg_instants(run);
+    let instants = leg_instants(run.samples.len());
     let n = instants.len();
     // The legs first, so that the paths are drawn over them.
     let mut series: Vec<Series> = instants
@@ -660,5 +664,35 @@ fn sweep_figure(study: &Study, sweep: Sweep) -> Figure {
         rows: 1,
         cols: 3,
         panels,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use quadleg_plant::kinematics::fk;
+
+    /// The sticks join where the model's joints are: link 1 is l1 long, link 2 l2,
+    /// link 3 l3, and the last point is the project's FK.
+    #[test]
+    fn the_sticks_are_the_links() {
+        let leg = Leg::default();
+        for q in [[0.0, 0.0, 0.0], [0.3, -2.9, 1.2], [-1.0, 0.5, 2.5]] {
+            let q = nalgebra::Vector3::from(q);
+            let p = leg_points(&leg, &q);
+            for (i, l) in [leg.l1(), leg.l2(), leg.l3()].into_iter().enumerate() {
+                assert!(((p[i + 1] - p[i]).norm() - l).abs() < 1e-15);
+            }
+            assert_eq!(p[3], fk(&leg, &q));
+        }
+    }
+
+    #[test]
+    fn the_instants_span_the_run() {
+        assert_eq!(
+            leg_instants(3001),
+            [0, 429, 857, 1286, 1714, 2143, 2571, 3000]
+        );
+        assert_eq!(leg_instants(8), [0, 1, 2, 3, 4, 5, 6, 7]);
     }
 }
