@@ -259,7 +259,7 @@ fn leg_table(md: &mut String, study: &Study) {
     let kind = run.record.controller;
     let _ = writeln!(
         md,
-        "The leg itself in {kind}'s nominal run: links 2 and 3 as sticks from joint 2 through the knee to the foot, seen from the side (x up, z fore-aft) and drawn to scale, at {} instants from pale (t = 0) to dark (t_f). Link 1, the hip offset l1, runs along y, across the page, so it shows as the dot at the hip, with the foot's path and the desired one. The same links, frames and masses are `urdf/quadleg_leg.urdf`.\n\n| t (s) | q1 / q2 / q3 (rad) | foot p x / y / z (mm) | desired p_d x / y / z (mm) | \\|e\\| (mm) |\n|---|---|---|---|---|",
+        "The leg itself in {kind}'s nominal run: links 2 and 3 as sticks from joint 2 through the knee to the foot, seen from the side (x up, z fore-aft) and drawn to scale, at {} instants from pale (t = 0) to dark (t_f), with the foot's path and the desired one. Link 1, the hip offset l1, runs along y, across the page: it shows as the dot at the hip. The same links, frames and masses are `urdf/quadleg_leg.urdf`.\n\n| t (s) | q1 / q2 / q3 (rad) | foot p x / y / z (mm) | desired p_d x / y / z (mm) | \\|e\\| (mm) |\n|---|---|---|---|---|",
         figures::LEG_INSTANTS
     );
     for k in figures::leg_instants(run.samples.len()) {
