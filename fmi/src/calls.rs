@@ -177,24 +177,24 @@ pub fn setup_experiment<M: Model>(
 ) -> Result<()> {
     // An undefined tolerance is ignored; a defined one must be a number the FMU
     // could use.
-    if let Some(tol) = tolerance {
-        if !(tol.is_finite() && tol >= 0.0) {
-            return Err(Error::error(format!(
-                "tolerance = {tol} must be a finite number not below zero"
-            )));
-        }
+    if let Some(tol) = tolerance
+        && !(tol.is_finite() && tol >= 0.0)
+    {
+        return Err(Error::error(format!(
+            "tolerance = {tol} must be a finite number not below zero"
+        )));
     }
     if !start.is_finite() {
         return Err(Error::error(format!(
             "startTime = {start} is not a finite number"
         )));
     }
-    if let Some(stop) = stop {
-        if !stop.is_finite() || stop < start {
-            return Err(Error::error(format!(
-                "stopTime = {stop} must be a finite number not before startTime = {start}"
-            )));
-        }
+    if let Some(stop) = stop
+        && (!stop.is_finite() || stop < start)
+    {
+        return Err(Error::error(format!(
+            "stopTime = {stop} must be a finite number not before startTime = {start}"
+        )));
     }
     core.snap.model.setup_experiment(start, stop)?;
     core.snap.time = start;
@@ -260,14 +260,14 @@ pub fn do_step<M: Model, H: Host>(
         )));
     }
     let end = now + step;
-    if let Some(stop) = core.snap.stop_time {
-        if end > stop + 1e-9 * stop.abs().max(1.0) {
-            return Err(Error::error(format!(
-                "a step to t = {} s would pass the stop time {} s",
-                Number(end),
-                Number(stop)
-            )));
-        }
+    if let Some(stop) = core.snap.stop_time
+        && end > stop + 1e-9 * stop.abs().max(1.0)
+    {
+        return Err(Error::error(format!(
+            "a step to t = {} s would pass the stop time {} s",
+            Number(end),
+            Number(stop)
+        )));
     }
     let mut log = Log::default();
     core.snap.model.do_step(now, step, &mut log)?;

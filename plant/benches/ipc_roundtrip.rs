@@ -150,10 +150,10 @@ fn bench_pubsub(tag: &str) -> Vec<Duration> {
         })
         .unwrap();
         loop {
-            if let Some(r) = sub.receive().unwrap() {
-                if r.seq == i {
-                    break;
-                }
+            if let Some(r) = sub.receive().unwrap()
+                && r.seq == i
+            {
+                break;
             }
         }
         if i as usize >= WARMUP {

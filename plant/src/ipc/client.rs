@@ -230,7 +230,7 @@ impl PlantLink {
             }
             polls = polls.wrapping_add(1);
             // Reading the clock costs as much as a poll: look at it every 32 polls.
-            if polls % 32 == 0 && Instant::now() >= spin_until {
+            if polls.is_multiple_of(32) && Instant::now() >= spin_until {
                 break;
             }
             core::hint::spin_loop();
