@@ -12,11 +12,8 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use quadleg_plant::Leg;
 
 /// The URDF's links, root first: the base frame {0}, the links {1}, {2}, {3}
-/// and the foot.
-pub const LINKS: [&str; 5] = ["base_link", "link1", "link2", "link3", "foot"];
-
-/// The URDF's joints, in the order of q, q̇ and τ.
-pub const JOINTS: [&str; 3] = ["joint1", "joint2", "joint3"];
+/// and the foot; and its revolute joints, in the order of q, q̇ and τ.
+pub use quadleg_plant::urdf::{JOINTS, LINKS};
 
 /// The frame every point (p, p_d) is expressed in: {0}.
 pub const BASE: &str = LINKS[0];
@@ -112,6 +109,44 @@ mod tests {
                 let n = r.iter().map(|x| x * x).sum::<f64>();
                 assert!((n - 1.0).abs() < 1e-12);
             }
+        }
+    }
+
+    /// Each transform is the URDF joint's origin times its rotation by q about
+    /// its axis (what robot_state_publisher computes), joint by joint.
+    #[test]
+    fn transforms_are_the_urdfs_joints() {
+        let leg = Leg::default();
+        let robot = quadleg_plant::urdf::robot(&leg);
+        let three = |s: &str| -> Vector3<f64> {
+            let v: Vec<f64> = s.split_whitespace().map(|x| x.parse().unwrap()).collect();
+            Vector3::new(v[0], v[1], v[2])
+        };
+        let q = [0.3, -2.7, 1.1];
+        let ts = link_transforms(&leg, &q);
+        assert_eq!(robot.joint.len(), ts.len());
+        for (i, (joint, t)) in robot.joint.iter().zip(&ts).enumerate() {
+            assert_eq!(
+                (joint.parent.link.as_str(), joint.child.link.as_str()),
+                (LINKS[t.parent], LINKS[t.child])
+            );
+            let rpy = three(&joint.origin.rpy);
+            let mut want = Isometry3::from_parts(
+                Translation3::from(three(&joint.origin.xyz)),
+                UnitQuaternion::from_euler_angles(rpy.x, rpy.y, rpy.z),
+            );
+            if let Some(axis) = &joint.axis {
+                assert_eq!(joint.name, JOINTS[i]);
+                let axis = nalgebra::Unit::new_normalize(three(&axis.xyz));
+                want *= UnitQuaternion::from_axis_angle(&axis, q[i]);
+            }
+            let got = t.isometry();
+            assert!((got.translation.vector - want.translation.vector).norm() < 1e-15);
+            assert!(
+                got.rotation.angle_to(&want.rotation) < 1e-12,
+                "{}",
+                joint.name
+            );
         }
     }
 

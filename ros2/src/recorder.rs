@@ -34,9 +34,10 @@ pub struct Options<'a> {
     /// Name each leg's TF frames `<leg>/<link>` instead of the URDF's `<link>`
     /// (for several legs in one file).
     pub prefix_frames: bool,
-    /// The largest chunk, bytes, before it is written out (the default 768 KiB
-    /// when none).
-    pub chunk_size: Option<u64>,
+    /// A chunk ends once it holds this many bytes (1 MiB by default). Chunks
+    /// stream to the file as they fill; a bounded chunk bounds the writer's
+    /// memory (its message index) and what a killed recorder loses.
+    pub chunk_size: u64,
 }
 
 impl Default for Options<'_> {
@@ -46,7 +47,7 @@ impl Default for Options<'_> {
             robot_description: None,
             start_ns: 0,
             prefix_frames: false,
-            chunk_size: None,
+            chunk_size: mcap::WriteOptions::DEFAULT_CHUNK_SIZE,
         }
     }
 }
@@ -72,7 +73,7 @@ impl<W: Write + Seek> Recorder<W> {
             .library(options.library)
             .compression(None)
             .use_chunks(true)
-            .chunk_size(options.chunk_size)
+            .chunk_size(Some(options.chunk_size))
             .create(w)?;
         let mut messages = 0;
         if let Some(urdf) = options.robot_description {

@@ -31,6 +31,9 @@ enum Command {
         /// Hide the progress bar.
         #[arg(long)]
         quiet: bool,
+        /// Also write each run as a ROS 2 bag, runs/<run>.mcap beside its CSV.
+        #[arg(long)]
+        mcap: bool,
     },
     /// Print the default scenario, with every model parameter, as TOML.
     Defaults,
@@ -52,6 +55,7 @@ fn run(cli: Cli) -> Result<(), quadleg_study::Error> {
             out,
             scenario,
             quiet,
+            mcap,
         } => {
             let scenario = match scenario {
                 Some(path) => Scenario::from_file(&path)?,
@@ -59,7 +63,10 @@ fn run(cli: Cli) -> Result<(), quadleg_study::Error> {
             };
             let start = Instant::now();
             // Each run's CSV is written as soon as the run ends, while others compute.
-            let staging = study::output::Staging::create(&out)?;
+            let mut staging = study::output::Staging::create(&out)?;
+            if mcap {
+                staging = staging.with_mcap(scenario.model.io_delay);
+            }
             let result = study::run_study_with(&scenario, !quiet, |run| staging.run(run))?;
             let ran = start.elapsed();
             staging.finish(&result)?;

@@ -4,6 +4,7 @@
 pub mod claims;
 pub mod figures;
 pub mod output;
+pub mod recording;
 pub mod results;
 pub mod runner;
 pub mod scenario;

@@ -41,6 +41,9 @@ pub struct Staging {
     out: PathBuf,
     parent: PathBuf,
     name: String,
+    /// With `--mcap`: the runs' `io_delay`, and each run is also written as
+    /// `runs/<run>.mcap`.
+    mcap: Option<u32>,
 }
 
 impl Staging {
@@ -69,6 +72,7 @@ impl Staging {
             out: out.to_path_buf(),
             parent,
             name,
+            mcap: None,
         };
         for d in [
             staging.dir.clone(),
@@ -80,9 +84,24 @@ impl Staging {
         Ok(staging)
     }
 
-    /// Writes one run's CSV series.
+    /// Also writes each run as a ROS 2 bag, `runs/<run>.mcap` beside its CSV;
+    /// `io_delay` is the runs' ([`super::recording`]).
+    pub fn with_mcap(mut self, io_delay: u32) -> Self {
+        self.mcap = Some(io_delay);
+        self
+    }
+
+    /// Writes one run's CSV series (and its MCAP file, if asked).
     pub fn run(&self, run: &Run) -> Result<(), Error> {
-        write_csv(run, &self.dir.join(&run.record.csv))
+        write_csv(run, &self.dir.join(&run.record.csv))?;
+        match self.mcap {
+            Some(io_delay) => super::recording::write_mcap(
+                run,
+                io_delay,
+                &self.dir.join(super::recording::mcap_path(&run.record.csv)),
+            ),
+            None => Ok(()),
+        }
     }
 
     /// Writes the figures, `summary.json` and `report.md`, then moves the whole
