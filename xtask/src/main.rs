@@ -21,7 +21,8 @@ commands:
           QuadLegSystem.ssp
   bench   every criterion benchmark, then fmpy's, the bridge's and the real-time benchmarks
   generate  rewrite the generated contracts: docs/ipc.md's tables, python/quadleg_ipc.py,
-          urdf/quadleg_leg.urdf, modelDescription/ and docs/parameters.md
+          urdf/quadleg_leg.urdf, docs/figures/leg_nominal.png, modelDescription/
+          and docs/parameters.md
   fmi-sim  the controller FMU under rust-fmi's fmi-sim against the study (installs
           libclang-dev and fmi-sim on first use; not part of `test`)
   fuzz N  N seeded random FMI call sequences against the FMU, each in its own
@@ -96,7 +97,10 @@ fn test() -> Result {
     run(cargo().args(["test", "--workspace", "--release"]))?;
     processes(false)?;
     let python = venv()?;
-    debian(&[("stress-ng", "stress-ng"), ("check_urdf", "liburdfdom-tools")])?;
+    debian(&[
+        ("stress-ng", "stress-ng"),
+        ("check_urdf", "liburdfdom-tools"),
+    ])?;
     let target = fmu
         .parent()
         .and_then(Path::parent)
@@ -162,6 +166,17 @@ fn generate() -> Result {
             "contracts",
             "--test",
             "urdf",
+        ])
+        .env("QUADLEG_REGENERATE", "1"))?;
+    // The README's picture of the leg, as the study draws it.
+    run(cargo()
+        .args([
+            "test",
+            "--release",
+            "--package",
+            "quadleg-study",
+            "--test",
+            "leg_picture",
         ])
         .env("QUADLEG_REGENERATE", "1"))?;
     fmu().map(|_| ())

@@ -419,7 +419,7 @@ pub fn leg_points(leg: &Leg, q: &nalgebra::Vector3<f64>) -> [nalgebra::Vector3<f
 
 /// The leg drawn to scale in the x–z plane (side view) at [`LEG_INSTANTS`] instants,
 /// light to dark as time goes on, with the foot's path and the desired one.
-fn leg_figure(run: &Run, leg: &Leg) -> Figure {
+pub fn leg_figure(run: &Run, leg: &Leg) -> Figure {
     let kind = run.record.controller;
     let instants = leg_instants(run.samples.len());
     let n = instants.len();
