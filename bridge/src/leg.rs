@@ -17,6 +17,7 @@ use zenoh::qos::CongestionControl;
 use zenoh::query::Queryable;
 use zenoh::{Session, Wait};
 
+use crate::tap::Taps;
 use crate::wire::{self, RECORD, SCHEMA};
 
 type S = ipc::Service;
@@ -43,6 +44,8 @@ struct Counters {
 
 pub struct BridgedLeg {
     pub leg: LegName,
+    /// The leg's name for the taps, shared by every sample handed to them.
+    name: Arc<str>,
     service: PubSubFactory<S, Telemetry, ()>,
     subscriber: Subscriber<S, Telemetry, ()>,
     publisher: Publisher<'static>,
@@ -107,6 +110,7 @@ impl BridgedLeg {
                 .map_err(|e| format!("cannot declare the status queryable of leg `{leg}`: {e}"))?
         };
         Ok(Self {
+            name: Arc::from(leg.as_str()),
             leg,
             service,
             subscriber,
@@ -121,8 +125,9 @@ impl BridgedLeg {
         })
     }
 
-    /// Forwards every pending sample; returns how many were received.
-    pub fn pump(&mut self, rate: &Rate) -> Result<usize, String> {
+    /// Forwards every pending sample, and offers it to the taps (which never
+    /// block); returns how many were received.
+    pub fn pump(&mut self, rate: &Rate, taps: &mut Taps) -> Result<usize, String> {
         let mut n = 0;
         while let Some(sample) = self
             .subscriber
@@ -142,6 +147,7 @@ impl BridgedLeg {
             self.next_seq = Some(t.seq + 1);
             c.latest = Some(t);
             drop(c);
+            taps.offer(&self.name, &t);
             if t.seq % rate.decimate == 0 {
                 if self.batch.is_empty() {
                     self.batch_started = Instant::now();

@@ -1,12 +1,17 @@
 //! `quadleg-bridge`: finds every leg's iceoryx2 telemetry as it appears and
 //! republishes it over zenoh, read-only, on `quadleg/<leg>/telemetry`, with a status
-//! queryable and liveliness per leg.
+//! queryable and liveliness per leg. It can also record every sample into a ROS 2
+//! bag (`--record`) and serve the Foxglove live view (`--foxglove`).
 
 mod leg;
+mod live;
+mod record;
 mod settings;
+mod tap;
 mod wire;
 
 use std::collections::BTreeMap;
+use std::net::SocketAddr;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Arc;
@@ -24,6 +29,7 @@ use zenoh::Wait;
 
 use leg::{BridgedLeg, Rate};
 use quadleg_plant::ipc::telemetry::{open_wake, wake};
+use tap::Taps;
 
 /// The longest the bridge sleeps without a wake-up.
 const TICK: Duration = Duration::from_millis(10);
@@ -57,6 +63,18 @@ struct Cli {
     /// Send a partial fixed-size batch after this many milliseconds.
     #[arg(long, default_value_t = 10)]
     flush_ms: u64,
+    /// Also record every sample of every leg into FILE, an MCAP file that is a
+    /// ROS 2 bag; finished cleanly on SIGINT or SIGTERM.
+    #[arg(long, value_name = "FILE.mcap")]
+    record: Option<PathBuf>,
+    /// Serve the live view over the Foxglove WebSocket protocol on ADDR
+    /// (127.0.0.1:8765 when given without one; port 0 picks a free port).
+    #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = live::DEFAULT_ADDR)]
+    foxglove: Option<SocketAddr>,
+    /// Name each leg's TF frames `<leg>/<link>` rather than the URDF's `<link>`,
+    /// in the recording and the live view (for several legs at once).
+    #[arg(long)]
+    tf_prefix: bool,
 }
 
 fn main() -> ExitCode {
@@ -122,6 +140,18 @@ fn run(cli: &Cli) -> Result<(), String> {
         .listener_builder()
         .create()
         .map_err(|e| format!("cannot listen on the telemetry wake-up event: {e:?}"))?;
+    // The taps, started before the loop so that a bad path or a busy port fails now.
+    let mut taps = Taps::default();
+    let mut started = Vec::new();
+    if let Some(path) = &cli.record {
+        taps.push(record::start(path, cli.tf_prefix)?);
+        started.push(format!("recording to {}", path.display()));
+    }
+    if let Some(addr) = cli.foxglove {
+        let (tap, bound) = live::start(addr, cli.tf_prefix)?;
+        taps.push(tap);
+        started.push(format!("Foxglove live view on ws://{bound}"));
+    }
     let mut legs: BTreeMap<LegName, BridgedLeg> = BTreeMap::new();
     let mut last_discovery = Instant::now() - Duration::from_secs(10);
     let mut last_gone_check = Instant::now();
@@ -135,6 +165,9 @@ fn run(cli: &Cli) -> Result<(), String> {
         "quadleg-bridge: zenoh on {where_} (pid {}); stop with Ctrl-C",
         std::process::id()
     );
+    for s in started {
+        eprintln!("quadleg-bridge: {s}");
+    }
     while !stop.load(Ordering::Relaxed) {
         let mut announced = false;
         // Sleep until a publisher wakes us; a partial fixed-size batch or the
@@ -160,7 +193,7 @@ fn run(cli: &Cli) -> Result<(), String> {
             }
         }
         for b in legs.values_mut() {
-            b.pump(&rate)?;
+            b.pump(&rate, &mut taps)?;
         }
         if last_gone_check.elapsed() >= Duration::from_millis(100) {
             last_gone_check = Instant::now();
@@ -174,6 +207,8 @@ fn run(cli: &Cli) -> Result<(), String> {
         }
     }
     drop(legs);
+    // Each tap finishes what it holds: the recording writes its summary and footer.
+    let closed = taps.close();
     eprintln!("quadleg-bridge: stopped");
-    Ok(())
+    closed
 }

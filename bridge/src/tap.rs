@@ -1,0 +1,213 @@
+//! Taps on the bridge's stream of samples: the MCAP recording and the Foxglove
+//! live view. Each tap is a thread behind a bounded queue. The receiving loop
+//! only offers a sample to it, which never blocks: when a tap falls behind (a
+//! slow or full disk, a stalled WebSocket) its queue fills and it loses samples,
+//! counted, while the loop goes on receiving and forwarding over zenoh.
+
+use std::sync::Arc;
+use std::sync::mpsc::{Receiver, SyncSender, TrySendError, sync_channel};
+use std::thread::JoinHandle;
+use std::time::{SystemTime, UNIX_EPOCH};
+
+use quadleg_plant::ipc::Telemetry;
+use quadleg_ros2::LegSample;
+
+/// One sample for a tap: whose, what, and when the bridge took it.
+#[derive(Clone, Debug)]
+pub struct Item {
+    pub leg: Arc<str>,
+    pub sample: LegSample,
+    /// CLOCK_REALTIME when the bridge received the sample from iceoryx2, ns:
+    /// the messages' log time and header stamp.
+    pub time_ns: u64,
+}
+
+/// What a tap says when it ends.
+pub type Outcome = Result<String, String>;
+
+pub struct Tap {
+    name: &'static str,
+    tx: SyncSender<Item>,
+    /// Samples the tap had no room for (only the loop's thread counts them).
+    dropped: u64,
+    offered: u64,
+    worker: JoinHandle<Outcome>,
+}
+
+impl Tap {
+    /// Starts `work` on its own thread, fed through a queue of `capacity` samples.
+    pub fn spawn(
+        name: &'static str,
+        capacity: usize,
+        work: impl FnOnce(Receiver<Item>) -> Outcome + Send + 'static,
+    ) -> Result<Self, String> {
+        let (tx, rx) = sync_channel(capacity);
+        let worker = std::thread::Builder::new()
+            .name(format!("quadleg-{name}"))
+            .spawn(move || work(rx))
+            .map_err(|e| format!("cannot start the {name} thread: {e}"))?;
+        Ok(Self {
+            name,
+            tx,
+            dropped: 0,
+            offered: 0,
+            worker,
+        })
+    }
+
+    /// Hands `item` to the tap, or counts it lost if the tap has no room. Never blocks.
+    #[inline]
+    pub fn offer(&mut self, item: Item) {
+        self.offered += 1;
+        match self.tx.try_send(item) {
+            Ok(()) => {}
+            Err(TrySendError::Full(_) | TrySendError::Disconnected(_)) => self.dropped += 1,
+        }
+    }
+
+    /// Closes the queue, waits for the tap to finish what it holds, and reports.
+    pub fn close(self) -> Outcome {
+        let Self {
+            name,
+            tx,
+            dropped,
+            offered,
+            worker,
+        } = self;
+        drop(tx);
+        let outcome = worker
+            .join()
+            .unwrap_or_else(|_| Err(format!("the {name} thread panicked")));
+        let lost = if dropped > 0 {
+            format!("; {dropped} of {offered} samples lost (the {name} fell behind)")
+        } else {
+            String::new()
+        };
+        match outcome {
+            Ok(s) => Ok(format!("{s}{lost}")),
+            Err(e) => Err(format!("{e}{lost}")),
+        }
+    }
+}
+
+/// Every tap the bridge runs.
+#[derive(Default)]
+pub struct Taps(Vec<Tap>);
+
+impl Taps {
+    pub fn push(&mut self, tap: Tap) {
+        self.0.push(tap);
+    }
+
+    /// Offers a received telemetry record to every tap.
+    #[inline]
+    pub fn offer(&mut self, leg: &Arc<str>, t: &Telemetry) {
+        if self.0.is_empty() {
+            return;
+        }
+        let item = Item {
+            leg: Arc::clone(leg),
+            sample: leg_sample(t),
+            time_ns: now_ns(),
+        };
+        for tap in &mut self.0 {
+            tap.offer(item.clone());
+        }
+    }
+
+    /// Closes every tap; an error if any failed.
+    pub fn close(self) -> Result<(), String> {
+        let mut failed = Vec::new();
+        for tap in self.0 {
+            let name = tap.name;
+            match tap.close() {
+                Ok(s) => eprintln!("quadleg-bridge: {s}"),
+                Err(e) => {
+                    eprintln!("quadleg-bridge: {name}: {e}");
+                    failed.push(name);
+                }
+            }
+        }
+        match failed.as_slice() {
+            [] => Ok(()),
+            names => Err(format!("the {} failed", names.join(" and "))),
+        }
+    }
+}
+
+/// CLOCK_REALTIME, ns since the Unix epoch.
+pub fn now_ns() -> u64 {
+    SystemTime::now()
+        .duration_since(UNIX_EPOCH)
+        .map_or(0, |d| d.as_nanos() as u64)
+}
+
+/// A telemetry record as the ROS 2 view's sample.
+pub fn leg_sample(t: &Telemetry) -> LegSample {
+    LegSample {
+        controller: u8::try_from(t.controller).unwrap_or(0),
+        seq: t.seq,
+        tick: t.tick,
+        t: t.t,
+        q: t.q,
+        qd: t.qd,
+        p: t.p,
+        p_d: t.p_d,
+        e: t.e,
+        tau: t.tau,
+        kp: t.kp,
+        kd: t.kd,
+        rmse: t.rmse,
+        rmse_norm: t.rmse_norm,
+        energy: t.energy,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::{Barrier, Mutex};
+    use std::time::{Duration, Instant};
+
+    /// A tap whose worker is stuck (a disk that does not answer) never slows the
+    /// offering loop: its queue fills, the rest is counted lost, and every offer
+    /// returns at once.
+    #[test]
+    fn a_stuck_tap_never_blocks_the_loop() {
+        let release = Arc::new(Barrier::new(2));
+        let got = Arc::new(Mutex::new(0u64));
+        let (r, g) = (Arc::clone(&release), Arc::clone(&got));
+        let tap = Tap::spawn("test", 100, move |rx| {
+            r.wait();
+            *g.lock().unwrap() = rx.iter().count() as u64;
+            Ok("done".into())
+        })
+        .unwrap();
+        let mut taps = Taps::default();
+        taps.push(tap);
+        let leg: Arc<str> = Arc::from("leg0");
+        let mut worst = Duration::ZERO;
+        let start = Instant::now();
+        for k in 0..100_000u64 {
+            let t0 = Instant::now();
+            taps.offer(
+                &leg,
+                &Telemetry {
+                    tick: k,
+                    ..Telemetry::default()
+                },
+            );
+            worst = worst.max(t0.elapsed());
+        }
+        let total = start.elapsed();
+        assert_eq!(taps.0[0].dropped, 100_000 - 100);
+        release.wait();
+        taps.close().unwrap();
+        assert_eq!(*got.lock().unwrap(), 100);
+        eprintln!(
+            "100 000 offers to a stuck tap: {:.0} ns each on average, worst {worst:?}",
+            total.as_nanos() as f64 / 1e5
+        );
+        assert!(total < Duration::from_millis(500), "{total:?}");
+    }
+}
