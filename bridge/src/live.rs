@@ -7,6 +7,7 @@ use std::collections::BTreeMap;
 use std::net::SocketAddr;
 use std::sync::mpsc::Receiver;
 use std::sync::{Arc, OnceLock};
+use std::time::Duration;
 
 use foxglove::websocket::{ChannelView, Client, ServerListener};
 use foxglove::{ChannelBuilder, PartialMetadata, RawChannel, Schema, WebSocketServer};
@@ -14,13 +15,17 @@ use quadleg_ros2::schema::{self, MESSAGE_ENCODING, MessageType, SCHEMA_ENCODING}
 use quadleg_ros2::topics::{self, LegTopics};
 use quadleg_ros2::{Encoder, Topic};
 
-use crate::tap::{Item, Outcome, Tap};
+use crate::tap::{Item, Outcome, Tap, drain};
 
 /// Where `--foxglove` serves without an address.
 pub const DEFAULT_ADDR: &str = "127.0.0.1:8765";
 
 /// Samples the live view's thread may fall behind by.
 pub const QUEUE: usize = 4096;
+
+/// The live view's thread wakes this often and logs what came meanwhile: well
+/// under a frame of a viewer's display.
+const BATCH: Duration = Duration::from_millis(2);
 
 /// Messages the SDK queues for each client (its default is 1024; the oldest are
 /// dropped first): 6.5 s of one leg at 1 kHz, five messages a sample, so that a
@@ -99,49 +104,70 @@ struct LegChannels {
 fn serve(rx: Receiver<Item>, tf: &Arc<RawChannel>, prefix_frames: bool) -> Outcome {
     let mut legs: BTreeMap<Arc<str>, LegChannels> = BTreeMap::new();
     let mut samples = 0u64;
-    for item in rx.iter() {
-        if !legs.contains_key(&item.leg) {
-            let names = LegTopics::of(&item.leg);
-            let mut channels = Vec::with_capacity(Topic::ALL.len());
-            for topic in Topic::ALL {
-                channels.push(match topic {
-                    Topic::Tf => Arc::clone(tf),
-                    _ => channel(topic.name(&names), topic.message_type())?,
-                });
-            }
-            let prefix = if prefix_frames {
-                format!("{}/", item.leg)
-            } else {
-                String::new()
-            };
-            legs.insert(
-                Arc::clone(&item.leg),
-                LegChannels {
-                    encoder: Encoder::new(&prefix),
-                    channels,
-                },
-            );
+    let mut failed = None;
+    drain(&rx, BATCH, |item| {
+        if failed.is_some() {
+            return;
         }
-        let leg = legs.get_mut(&item.leg).expect("inserted above");
-        samples += 1;
-        // Encode only for someone watching.
-        if !leg.channels.iter().any(|c| c.has_sinks()) {
-            continue;
+        if let Err(e) = log(&mut legs, tf, prefix_frames, &item) {
+            failed = Some(e);
+        } else {
+            samples += 1;
         }
-        let meta = PartialMetadata {
-            log_time: Some(item.time_ns),
-        };
-        for ((_, bytes), ch) in leg
-            .encoder
-            .encode(&item.sample, item.time_ns)
-            .iter()
-            .zip(&leg.channels)
-        {
-            ch.log_with_meta(bytes, meta);
-        }
+    });
+    if let Some(e) = failed {
+        return Err(e);
     }
     Ok(format!(
         "live view served {samples} samples of {} legs",
         legs.len()
     ))
+}
+
+/// Logs one sample to its leg's channels (made on its first), if anyone watches.
+fn log(
+    legs: &mut BTreeMap<Arc<str>, LegChannels>,
+    tf: &Arc<RawChannel>,
+    prefix_frames: bool,
+    item: &Item,
+) -> Result<(), String> {
+    if !legs.contains_key(&item.leg) {
+        let names = LegTopics::of(&item.leg);
+        let mut channels = Vec::with_capacity(Topic::ALL.len());
+        for topic in Topic::ALL {
+            channels.push(match topic {
+                Topic::Tf => Arc::clone(tf),
+                _ => channel(topic.name(&names), topic.message_type())?,
+            });
+        }
+        let prefix = if prefix_frames {
+            format!("{}/", item.leg)
+        } else {
+            String::new()
+        };
+        legs.insert(
+            Arc::clone(&item.leg),
+            LegChannels {
+                encoder: Encoder::new(&prefix),
+                channels,
+            },
+        );
+    }
+    let leg = legs.get_mut(&item.leg).expect("inserted above");
+    // Encode only for someone watching.
+    if !leg.channels.iter().any(|c| c.has_sinks()) {
+        return Ok(());
+    }
+    let meta = PartialMetadata {
+        log_time: Some(item.time_ns),
+    };
+    for ((_, bytes), ch) in leg
+        .encoder
+        .encode(&item.sample, item.time_ns)
+        .iter()
+        .zip(&leg.channels)
+    {
+        ch.log_with_meta(bytes, meta);
+    }
+    Ok(())
 }

@@ -5,14 +5,18 @@ use std::fs::File;
 use std::io::BufWriter;
 use std::path::Path;
 use std::sync::mpsc::Receiver;
+use std::time::Duration;
 
 use quadleg_ros2::{Options, Recorder};
 
-use crate::tap::{Item, Outcome, Tap, now_ns};
+use crate::tap::{Item, Outcome, Tap, drain, now_ns};
 
 /// Samples the recording may fall behind by before it loses any: 32 s of one
 /// leg at 1 kHz, 8.4 MB.
 pub const QUEUE: usize = 32_768;
+
+/// The writer wakes this often and writes what came meanwhile.
+const BATCH: Duration = Duration::from_millis(10);
 
 type FileRecorder = Recorder<BufWriter<File>>;
 
@@ -56,9 +60,9 @@ fn write(rx: Receiver<Item>, mut recorder: FileRecorder, path: &Path) -> Outcome
     };
     let mut samples = 0u64;
     let mut error = None;
-    for item in rx.iter() {
+    drain(&rx, BATCH, |item| {
         if error.is_some() {
-            continue; // the file is lost; keep draining
+            return; // the file is lost; keep draining
         }
         match recorder.write(&item.leg, &item.sample, item.time_ns) {
             Ok(()) => samples += 1,
@@ -67,7 +71,7 @@ fn write(rx: Receiver<Item>, mut recorder: FileRecorder, path: &Path) -> Outcome
                 error = Some(chain(&e));
             }
         }
-    }
+    });
     if let Some(e) = error {
         return Err(fail(&format!(
             "{e} after {samples} samples; the file is incomplete"

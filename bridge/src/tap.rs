@@ -7,7 +7,7 @@
 use std::sync::Arc;
 use std::sync::mpsc::{Receiver, SyncSender, TrySendError, sync_channel};
 use std::thread::JoinHandle;
-use std::time::{SystemTime, UNIX_EPOCH};
+use std::time::{Duration, SystemTime, UNIX_EPOCH};
 
 use quadleg_plant::ipc::Telemetry;
 use quadleg_ros2::LegSample;
@@ -87,6 +87,17 @@ impl Tap {
             Ok(s) => Ok(format!("{s}{lost}")),
             Err(e) => Err(format!("{e}{lost}")),
         }
+    }
+}
+
+/// Calls `f` on every item until the queue closes, waking at most once per
+/// `period` and then taking everything queued: a wake-up per sample (a futex
+/// wake and a context switch each) would cost more than the work itself.
+pub fn drain(rx: &Receiver<Item>, period: Duration, mut f: impl FnMut(Item)) {
+    while let Ok(item) = rx.recv() {
+        f(item);
+        rx.try_iter().for_each(&mut f);
+        std::thread::sleep(period);
     }
 }
 

@@ -164,6 +164,37 @@ mod tests {
     use super::*;
     use std::io::Cursor;
 
+    /// What one sample costs to encode and write (printed; run with --release
+    /// --nocapture for the figure in docs/visualize.md).
+    #[test]
+    fn cost_of_a_sample() {
+        let path =
+            std::env::temp_dir().join(format!("quadleg-ros2-cost-{}.mcap", std::process::id()));
+        let file =
+            std::io::BufWriter::with_capacity(1 << 16, std::fs::File::create(&path).unwrap());
+        let mut r = Recorder::new(file, &Options::default()).unwrap();
+        let n = 20_000u64;
+        let start = std::time::Instant::now();
+        for k in 0..n {
+            let s = LegSample {
+                tick: k,
+                seq: k,
+                q: [0.001 * k as f64, -3.0, 1.0],
+                ..LegSample::default()
+            };
+            r.write("leg0", &s, k * 1_000_000).unwrap();
+        }
+        r.finish().unwrap();
+        let each = start.elapsed() / n as u32;
+        let size = std::fs::metadata(&path).unwrap().len();
+        let _ = std::fs::remove_file(&path);
+        eprintln!(
+            "one sample: {each:?} to encode and write, {} bytes in the file",
+            size / n
+        );
+        assert!(size / n < 1200);
+    }
+
     #[test]
     fn one_file_two_legs() {
         let mut r = Recorder::new(
