@@ -10,6 +10,7 @@ mod fmi3;
 mod fmi_sim;
 mod package;
 mod ssp;
+mod zenohd;
 
 type Result<T = ()> = std::result::Result<T, String>;
 
@@ -100,7 +101,11 @@ fn test() -> Result {
     debian(&[
         ("stress-ng", "stress-ng"),
         ("check_urdf", "liburdfdom-tools"),
+        ("ip", "iproute2"),
+        ("openssl", "openssl"),
     ])?;
+    // The two-machine test's router (about 3 CPU-minutes to build, once).
+    let zenohd = zenohd::install()?;
     let target = fmu
         .parent()
         .and_then(Path::parent)
@@ -126,7 +131,8 @@ fn test() -> Result {
             "QUADLEG_BRIDGE",
             target.join("release").join("quadleg-bridge"),
         )
-        .env("QUADLEG_RUN", target.join("release").join("quadleg-run")))
+        .env("QUADLEG_RUN", target.join("release").join("quadleg-run"))
+        .env("QUADLEG_ZENOHD", zenohd))
 }
 
 /// Builds the binaries the Python tests start (`quadleg-plant`, `quadleg-bridge`,
