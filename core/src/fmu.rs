@@ -6,7 +6,13 @@
 //! It lives here, not in an FMU crate, because each FMU crate exports the FMI
 //! symbols of its own model: one FMU crate linking another would export both.
 
-use quadleg_fmi::{Access, Bound, Causality, Number, Range, RealAttributes, Unit, Value, Variable};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use quadleg_fmi::{
+    Access, Bound, Capabilities, Causality, DefaultExperiment, EnumType, Header, LogCategory,
+    Number, Range, RealAttributes, Unit, Value, Variable,
+};
 
 use crate::config::Config;
 use crate::config::params::{Field, Param};
@@ -159,6 +165,61 @@ pub fn max_step_ticks<M: 'static>(field: fn(&mut M) -> &mut i32) -> Variable<M> 
             Access::read_write(move |m: &mut M| *field(m), move |m, n| *field(m) = n),
         ),
     )
+}
+
+/// The header of one of the leg's FMUs: everything but the name, the description
+/// and the enumerations is the same for both, so it is written once.
+pub fn header(name: &'static str, description: &'static str, enums: Vec<EnumType>) -> Header {
+    let defaults = Config::default();
+    Header {
+        model_name: name,
+        model_identifier: name,
+        description,
+        version: env!("CARGO_PKG_VERSION"),
+        generation_tool: format!("quadleg {}", env!("CARGO_PKG_VERSION")),
+        capabilities: Capabilities {
+            can_handle_variable_communication_step_size: true,
+            can_get_and_set_fmu_state: true,
+            can_serialize_fmu_state: true,
+            can_be_instantiated_only_once_per_process: false,
+        },
+        log_categories: LogCategory::LAYER.to_vec(),
+        units: units(),
+        enums,
+        default_experiment: DefaultExperiment {
+            start_time: 0.0,
+            stop_time: defaults.path.duration,
+            step_size: defaults.control_period,
+        },
+    }
+}
+
+/// The body of an FMU crate's file generator, `<tool> --out DIR`: writes each
+/// (relative path, text) under DIR for `cargo xtask fmu`.
+pub fn write_generated(
+    tool: &str,
+    files: impl IntoIterator<Item = (&'static str, String)>,
+) -> ExitCode {
+    let mut args = std::env::args().skip(1);
+    let out = match (args.next().as_deref(), args.next(), args.next()) {
+        (Some("--out"), Some(dir), None) => PathBuf::from(dir),
+        _ => {
+            eprintln!("usage: {tool} --out DIR");
+            return ExitCode::FAILURE;
+        }
+    };
+    for (name, text) in files {
+        let path = out.join(name);
+        let written = path
+            .parent()
+            .map_or(Ok(()), std::fs::create_dir_all)
+            .and_then(|()| std::fs::write(&path, text));
+        if let Err(e) = written {
+            eprintln!("{tool}: cannot write {}: {e}", path.display());
+            return ExitCode::FAILURE;
+        }
+    }
+    ExitCode::SUCCESS
 }
 
 /// The number of control periods in a communication step of `step` seconds, or

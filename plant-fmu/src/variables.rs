@@ -9,10 +9,7 @@ use std::sync::OnceLock;
 
 use quadleg_core::config::Config;
 use quadleg_core::fmu::{self, param, real};
-use quadleg_fmi::{
-    Access, Capabilities, Causality, DefaultExperiment, Header, LogCategory, ModelInfo, Range,
-    Value, Variable,
-};
+use quadleg_fmi::{Access, Causality, ModelInfo, Range, Value, Variable};
 use quadleg_plant::Vec3;
 
 use super::{LegPlant, View};
@@ -116,28 +113,11 @@ fn build() -> Vec<Var> {
 pub fn info() -> &'static ModelInfo<LegPlant> {
     static INFO: OnceLock<ModelInfo<LegPlant>> = OnceLock::new();
     INFO.get_or_init(|| {
-        let defaults = Config::default();
-        let header = Header {
-            model_name: "QuadLegPlant",
-            model_identifier: "QuadLegPlant",
-            description: "The 3-DOF quadruped leg of Shojaei, Rahmanei and Sadati: rigid-body dynamics integrated by RK4 under a held joint torque",
-            version: env!("CARGO_PKG_VERSION"),
-            generation_tool: format!("quadleg {}", env!("CARGO_PKG_VERSION")),
-            capabilities: Capabilities {
-                can_handle_variable_communication_step_size: true,
-                can_get_and_set_fmu_state: true,
-                can_serialize_fmu_state: true,
-                can_be_instantiated_only_once_per_process: false,
-            },
-            log_categories: LogCategory::LAYER.to_vec(),
-            units: fmu::units(),
-            enums: Vec::new(),
-            default_experiment: DefaultExperiment {
-                start_time: 0.0,
-                stop_time: defaults.path.duration,
-                step_size: defaults.control_period,
-            },
-        };
+        let header = fmu::header(
+            "QuadLegPlant",
+            "The 3-DOF quadruped leg of Shojaei, Rahmanei and Sadati: rigid-body dynamics integrated by RK4 under a held joint torque",
+            Vec::new(),
+        );
         ModelInfo::new(header, build())
     })
 }

@@ -8,10 +8,7 @@
 
 use std::sync::OnceLock;
 
-use quadleg_fmi::{
-    Access, Bound, Capabilities, Causality, DefaultExperiment, EnumType, Header, LogCategory,
-    ModelInfo, Range, Value, Variable,
-};
+use quadleg_fmi::{Access, Bound, Causality, EnumType, ModelInfo, Range, Value, Variable};
 use quadleg_plant::Vec3;
 use quadleg_plant::ipc::LegName;
 
@@ -20,7 +17,7 @@ use super::{LegController, PlantMode, View};
 use crate::ControllerKind;
 use crate::config::Config;
 use crate::config::params;
-use quadleg_core::fmu::{self, real, units};
+use quadleg_core::fmu::{self, real};
 
 type Fmu = LegController;
 type Var = Variable<Fmu>;
@@ -352,28 +349,11 @@ fn build() -> Vec<Var> {
 pub fn info() -> &'static ModelInfo<LegController> {
     static INFO: OnceLock<ModelInfo<LegController>> = OnceLock::new();
     INFO.get_or_init(|| {
-        let defaults = crate::Config::default();
-        let header = Header {
-            model_name: "QuadLegController",
-            model_identifier: "QuadLegController",
-            description: "SMC, TJ and ATJ trajectory tracking for a 3-DOF quadruped leg (Shojaei, Rahmanei and Sadati), with an optional embedded RK4 plant",
-            version: env!("CARGO_PKG_VERSION"),
-            generation_tool: format!("quadleg {}", env!("CARGO_PKG_VERSION")),
-            capabilities: Capabilities {
-                can_handle_variable_communication_step_size: true,
-                can_get_and_set_fmu_state: true,
-                can_serialize_fmu_state: true,
-                can_be_instantiated_only_once_per_process: false,
-            },
-            log_categories: LogCategory::LAYER.to_vec(),
-            units: units(),
-            enums: vec![EnumType::of::<ControllerKind>(), EnumType::of::<PlantMode>()],
-            default_experiment: DefaultExperiment {
-                start_time: 0.0,
-                stop_time: defaults.path.duration,
-                step_size: defaults.control_period,
-            },
-        };
+        let header = fmu::header(
+            "QuadLegController",
+            "SMC, TJ and ATJ trajectory tracking for a 3-DOF quadruped leg (Shojaei, Rahmanei and Sadati), with an optional embedded RK4 plant",
+            vec![EnumType::of::<ControllerKind>(), EnumType::of::<PlantMode>()],
+        );
         ModelInfo::new(header, build())
     })
 }
