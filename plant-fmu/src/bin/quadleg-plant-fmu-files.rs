@@ -2,18 +2,9 @@
 //! DIR — `modelDescription.xml` and `documentation/index.html`, and the FMI 3.0
 //! FMU's under `fmi3/` — for `cargo xtask fmu`.
 
-use std::path::PathBuf;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    let mut args = std::env::args().skip(1);
-    let out = match (args.next().as_deref(), args.next(), args.next()) {
-        (Some("--out"), Some(dir), None) => PathBuf::from(dir),
-        _ => {
-            eprintln!("usage: quadleg-plant-fmu-files --out DIR");
-            return ExitCode::FAILURE;
-        }
-    };
     let files = [
         (
             "modelDescription.xml",
@@ -24,21 +15,6 @@ fn main() -> ExitCode {
             quadleg_plant_fmu::docs::index_html(),
         ),
     ];
-    // The FMI 3.0 FMU's files, under fmi3/.
     let fmi3 = quadleg_fmi::fmi3::files(quadleg_plant_fmu::variables::info());
-    for (name, text) in files.into_iter().chain(fmi3) {
-        let path = out.join(name);
-        let written = path
-            .parent()
-            .map_or(Ok(()), std::fs::create_dir_all)
-            .and_then(|()| std::fs::write(&path, text));
-        if let Err(e) = written {
-            eprintln!(
-                "quadleg-plant-fmu-files: cannot write {}: {e}",
-                path.display()
-            );
-            return ExitCode::FAILURE;
-        }
-    }
-    ExitCode::SUCCESS
+    quadleg_core::fmu::write_generated("quadleg-plant-fmu-files", files.into_iter().chain(fmi3))
 }
