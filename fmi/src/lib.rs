@@ -22,6 +22,7 @@ pub mod info;
 pub mod instance;
 pub mod model;
 pub mod phase;
+pub mod platform;
 pub mod status;
 pub mod values;
 pub mod variable;
@@ -33,6 +34,7 @@ pub use info::{
 };
 pub use model::Model;
 pub use phase::Phase;
+pub use platform::Platform;
 pub use status::{Code, Error, Log, Result, Severity};
 pub use variable::{
     Access, ArrayElement, Bound, Causality, Number, Range, RealAttributes, Start, Value,
