@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadLegController" guid="{21899338-c4d6-543c-88cd-5cec703f1dd9}" description="SMC, TJ and ATJ trajectory tracking for a 3-DOF quadruped leg (Shojaei, Rahmanei and Sadati), with an optional embedded RK4 plant" version="0.1.0" generationTool="quadleg 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuadLegController" guid="{30da693c-222d-5a5e-8ca5-7fa34d9ce65e}" description="SMC, TJ and ATJ trajectory tracking for a 3-DOF quadruped leg (Shojaei, Rahmanei and Sadati), with an optional embedded RK4 plant" version="0.1.0" generationTool="quadleg 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="QuadLegController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -81,11 +81,11 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="3" stepSize="0.001"/>
   <ModelVariables>
-    <ScalarVariable name="controller" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="The controller (Controller: SMC = 1, TJ = 2, ATJ = 3)">
-      <Integer min="1" max="3" start="3"/>
+    <ScalarVariable name="controller" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="The controller">
+      <Enumeration declaredType="Controller" start="3"/>
     </ScalarVariable>
-    <ScalarVariable name="plant" valueReference="2" causality="parameter" variability="fixed" initial="exact" description="Where the plant runs (PlantMode: embedded = 1, external = 2, shm = 3)">
-      <Integer min="1" max="3" start="1"/>
+    <ScalarVariable name="plant" valueReference="2" causality="parameter" variability="fixed" initial="exact" description="Where the plant runs">
+      <Enumeration declaredType="PlantMode" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="control_period" valueReference="3" causality="parameter" variability="fixed" initial="exact" description="Control period T: the controller runs every T with zero-order hold">
       <Real unit="s" displayUnit="ms" min="0.00001" max="1" start="0.001"/>

@@ -29,8 +29,9 @@ pub struct Instantiation<'a> {
     pub token_argument: &'a str,
     /// What the messages call it: `GUID`, `instantiationToken`.
     pub token_name: &'a str,
-    /// The token this build expects.
-    pub expected: &'a str,
+    /// The tokens this build accepts, its own first: one per form of its
+    /// description (FMI 2.0 has two, see `fmi2::Dialect`).
+    pub expected: &'a [&'a str],
 }
 
 /// Creates and registers an instance, or logs why not through `host` and returns
@@ -69,13 +70,13 @@ pub unsafe fn instantiate<M: Model, H: Host>(
         }
         // SAFETY: as above.
         match unsafe { string(token, how.token_argument) } {
-            Ok(g) if g == how.expected => {}
+            Ok(g) if how.expected.contains(&g) => {}
             Ok(g) => {
                 return fail(
                     &name,
                     format!(
                         "{} {g} does not match this FMU's {}: the modelDescription.xml belongs to another build",
-                        how.token_name, how.expected
+                        how.token_name, how.expected[0]
                     ),
                 );
             }

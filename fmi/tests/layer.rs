@@ -41,6 +41,22 @@ fn instantiate(name: &str) -> Component {
     unsafe { api::instantiate::<Toy>(name.as_ptr(), 1, guid.as_ptr(), std::ptr::null(), &cb, 0, 0) }
 }
 
+fn instantiate_with(guid: &CStr) -> Component {
+    let cb = callbacks();
+    // SAFETY: valid strings and callbacks.
+    unsafe {
+        api::instantiate::<Toy>(
+            c"dialect".as_ptr(),
+            1,
+            guid.as_ptr(),
+            std::ptr::null(),
+            &cb,
+            0,
+            0,
+        )
+    }
+}
+
 fn messages_for(name: &str) -> Vec<(Status, String)> {
     LOG.lock()
         .unwrap()
@@ -495,19 +511,11 @@ fn the_description_is_typed_and_reads_back() {
     assert_eq!(md.model_variables.variables[3].name, "gain[1]");
     assert_eq!(
         md.model_variables.variables[2].element,
-        quadleg_fmi::fmi2::xml::Element::Integer {
-            min: Some(1),
-            max: Some(2),
+        quadleg_fmi::fmi2::xml::Element::Enumeration {
+            declared_type: "Mode".into(),
             start: Some(1)
         },
-        "FMI 2.0 masters on libcosim drop Enumeration variables, so they are written as Integer"
-    );
-    assert!(
-        md.model_variables.variables[2]
-            .description
-            .contains("Mode: slow = 1, fast = 2"),
-        "{}",
-        md.model_variables.variables[2].description
+        "an enumeration is an Enumeration of its declared type, as FMI 2.0 says"
     );
     let items = &md.type_definitions.as_ref().expect("an enumeration").types[0]
         .enumeration
@@ -517,6 +525,51 @@ fn the_description_is_typed_and_reads_back() {
     assert_eq!(md.model_structure.outputs.unknowns[0].index, 2);
     // Written again from what was read, it is the same text.
     assert_eq!(quadleg_fmi::fmi2::xml::to_string(&md), xml);
+}
+
+#[test]
+fn the_integer_dialect_writes_enumerations_as_integers_and_both_guids_instantiate() {
+    use quadleg_fmi::fmi2::{Dialect, accepted_guids, guid_in, xml};
+    let info = Toy::info();
+    let text = xml::write_in(info, Dialect::IntegerEnumerations);
+    let md = xml::parse(&text).unwrap();
+    assert_eq!(md.guid, guid_in(info, Dialect::IntegerEnumerations));
+    assert_ne!(md.guid, info.guid(), "another description, another GUID");
+    assert_eq!(
+        md.model_variables.variables[2].element,
+        xml::Element::Integer {
+            min: Some(1),
+            max: Some(2),
+            start: Some(1)
+        },
+        "for masters that drop Enumeration variables (libcosim)"
+    );
+    assert!(
+        md.model_variables.variables[2]
+            .description
+            .contains("Mode: slow = 1, fast = 2"),
+        "{}",
+        md.model_variables.variables[2].description
+    );
+    // Apart from the enumeration, the two descriptions are the same variables.
+    let standard = xml::parse(&info.xml()).unwrap();
+    for (a, b) in standard
+        .model_variables
+        .variables
+        .iter()
+        .zip(&md.model_variables.variables)
+    {
+        assert_eq!(
+            (&a.name, a.value_reference, &a.causality),
+            (&b.name, b.value_reference, &b.causality)
+        );
+    }
+    for guid in accepted_guids(info) {
+        let guid = std::ffi::CString::new(guid).unwrap();
+        let c = instantiate_with(&guid);
+        assert!(!c.is_null(), "{guid:?} instantiates");
+        api::free_instance::<Toy>(c);
+    }
 }
 
 #[test]

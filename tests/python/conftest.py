@@ -63,6 +63,16 @@ def fmu3_path():
 
 
 @pytest.fixture(scope="session")
+def ssp_controller_fmu(tmp_path_factory):
+    """The SSP's own copy of the controller FMU (integer-enumerations dialect)."""
+    import zipfile
+
+    path = tmp_path_factory.mktemp("ssp") / "QuadLegController.fmu"
+    path.write_bytes(zipfile.ZipFile(SSP).read("resources/QuadLegController.fmu"))
+    return str(path)
+
+
+@pytest.fixture(scope="session")
 def md(fmu_path):
     return read_model_description(fmu_path)
 

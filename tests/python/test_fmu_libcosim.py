@@ -36,11 +36,21 @@ def test_libcosim_instantiates_and_runs_the_fmu(fmu_path, study):
     assert values["energy"] == ref["energy"]
 
 
+def test_libcosim_does_not_see_the_shipped_fmus_enumerations(fmu_path):
+    """libcosim drops FMI 2.0 Enumeration variables (its issue #246), and the
+    shipped FMU has its Enumerations: that is why the SSP carries the other
+    dialect."""
+    ex = CosimExecution.from_step_size(step_size=MS)
+    idx = ex.add_local_slave(local_slave=CosimLocalSlave(fmu_path=fmu_path, instance_name="leg"))
+    names = {v.name.decode() for v in ex.slave_variables(idx)}
+    assert "rmse_norm" in names and "controller" not in names and "plant" not in names
+
+
 @pytest.mark.parametrize("controller", ["SMC", "TJ"])
-def test_libcosim_sets_the_controller(fmu_path, study, controller):
-    """libcosim drops FMI 2.0 Enumeration variables; the layer writes them as
-    Integer, so libcosim can choose the controller."""
-    values = run(fmu_path, ints={"controller": CODES[controller]})
+def test_libcosim_sets_the_controller_of_the_ssps_copy(ssp_controller_fmu, study, controller):
+    """The SSP's copy writes enumerations as Integers, so libcosim can choose the
+    controller."""
+    values = run(ssp_controller_fmu, ints={"controller": CODES[controller]})
     assert values["rmse_norm"] == study_run(study, controller)["rmse_norm"]
 
 

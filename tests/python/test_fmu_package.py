@@ -58,13 +58,13 @@ def test_every_variable_has_a_description_and_reals_have_units(md):
             assert v.unit, v.name
     by_name = {v.name: v for v in md.modelVariables}
     assert by_name["p[1]"].displayUnit == "mm" and by_name["q[2]"].displayUnit == "deg"
-    # Enumerations are written as Integer with their items in the description
-    # (libcosim drops FMI 2.0 Enumeration variables); the types are still declared.
+    # Enumerations are Enumerations of their declared types, as FMI 2.0 and
+    # Simulink's drop-down lists want them.
     controller = by_name["controller"]
-    assert controller.type == "Integer" and controller.start == "3"
-    assert (controller.min, controller.max) == ("1", "3")
-    assert "SMC = 1, TJ = 2, ATJ = 3" in controller.description
-    assert "embedded = 1, external = 2, shm = 3" in by_name["plant"].description
+    assert controller.type == "Enumeration" and controller.declaredType.name == "Controller"
+    assert controller.start == "3"
+    assert by_name["plant"].type == "Enumeration" and by_name["plant"].declaredType.name == "PlantMode"
+    assert "SMC = 1" not in controller.description, "the items are the type's, not the description's"
     types = {t.name: {i.name: i.value for i in t.items} for t in md.typeDefinitions}
     assert types["Controller"] == {"SMC": "1", "TJ": "2", "ATJ": "3"}
     assert types["PlantMode"] == {"embedded": "1", "external": "2", "shm": "3"}
@@ -101,3 +101,29 @@ def test_documentation_covers_variables_and_simulink(unzipped, vr):
     assert "Simulink" in html and "FMU Import" in html
     for name in ["q_meas[1]", "tau[3]", "atj.Gamma_dI[2]", "rmse_norm"]:
         assert f"<code>{name}</code>" in html, name
+
+
+def test_the_ssp_copy_writes_enumerations_as_integers_for_libcosim(ssp_controller_fmu, md):
+    """The SSP's controller is the same binary with its description in the
+    integer-enumerations dialect, so libcosim (which drops Enumeration variables)
+    can set `plant = external`. It is valid FMI 2.0 with a GUID of its own, and
+    the binary accepts both GUIDs."""
+    from fmpy import read_model_description
+    from fmpy.validation import validate_fmu
+
+    assert validate_fmu(ssp_controller_fmu) == []
+    copy = read_model_description(ssp_controller_fmu)
+    assert copy.guid != md.guid
+    by_name = {v.name: v for v in copy.modelVariables}
+    controller = by_name["controller"]
+    assert controller.type == "Integer" and controller.start == "3"
+    assert (controller.min, controller.max) == ("1", "3")
+    assert "SMC = 1, TJ = 2, ATJ = 3" in controller.description
+    assert "embedded = 1, external = 2, shm = 3" in by_name["plant"].description
+    assert {t.name for t in copy.typeDefinitions} == {t.name for t in md.typeDefinitions}
+    # Everything but the enumerations' form is the shipped description's.
+    shipped = {v.name: (v.valueReference, v.causality, v.variability) for v in md.modelVariables}
+    assert {v.name: (v.valueReference, v.causality, v.variability) for v in copy.modelVariables} == shipped
+    packaged = zipfile.ZipFile(ssp_controller_fmu).read("modelDescription.xml").decode()
+    tracked = ROOT / "modelDescription/integer-enumerations/modelDescription.xml"
+    assert packaged == tracked.read_text(), "run `cargo xtask fmu`"

@@ -14,7 +14,7 @@ from libcosimpy.CosimExecution import CosimExecution
 from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
 from libcosimpy.CosimObserver import CosimObserver
 
-from conftest import CODES
+from conftest import ROOT, CODES
 
 MS = 1_000_000  # libcosim counts time in nanoseconds
 STEPS = 3000
@@ -41,10 +41,23 @@ def test_the_ssd_is_valid_ssp_1_0_and_its_parameter_sets_are_valid_ssv(ssp_path)
     assert len(system.connections) == 9
 
 
-def test_the_ssp_holds_the_packaged_fmus(ssp_path, fmu_path, plant_fmu_path):
+def test_the_ssp_holds_the_packaged_fmus_in_the_integer_dialect(ssp_path, fmu_path, plant_fmu_path):
+    """Each copy is the packaged FMU, every platform's binary byte for byte, with
+    its description in the integer-enumerations dialect (libcosim drops
+    Enumeration variables)."""
+    import io
+
     z = zipfile.ZipFile(ssp_path)
-    assert z.read("resources/QuadLegController.fmu") == Path(fmu_path).read_bytes()
-    assert z.read("resources/QuadLegPlant.fmu") == Path(plant_fmu_path).read_bytes()
+    for shipped, tracked in [(fmu_path, "modelDescription.xml"), (plant_fmu_path, "QuadLegPlant.xml")]:
+        copy = zipfile.ZipFile(io.BytesIO(z.read(f"resources/{Path(shipped).name}")))
+        ship = zipfile.ZipFile(shipped)
+        assert sorted(copy.namelist()) == sorted(ship.namelist())
+        for name in ship.namelist():
+            if name == "modelDescription.xml":
+                dialect = ROOT / "modelDescription/integer-enumerations" / tracked
+                assert copy.read(name).decode() == dialect.read_text(), "run `cargo xtask fmu`"
+            else:
+                assert copy.read(name) == ship.read(name), name
 
 
 def libcosim_run(ssp_path):

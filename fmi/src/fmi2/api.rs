@@ -105,7 +105,7 @@ pub unsafe fn instantiate<M: Model>(
         function: f::INSTANTIATE.name,
         token_argument: "fmuGUID",
         token_name: "GUID",
-        expected: M::info().guid(),
+        expected: &super::accepted_guids(M::info()),
     };
     let check = || {
         if fmu_type == FmuType::CoSimulation as FmuTypeArg {

@@ -93,3 +93,52 @@ pub fn callbacks_with(logger: FixedLogger, environment: ComponentEnvironment) ->
         component_environment: environment,
     }
 }
+
+/// The C signatures of the FMI 2.0 functions (fmi2FunctionTypes.h' `…TYPE`
+/// typedefs), for hosts that load an FMU's binary: each name is the function's
+/// without `fmi2`. Statuses are `c_int` here, not [`Status`], so that a
+/// misbehaving FMU's out-of-range status is no undefined behaviour in the host.
+pub mod types {
+    use std::ffi::c_int;
+
+    use super::{
+        Boolean, Byte, CallbackFunctions, Component, FmiString, FmuState, Integer, Real,
+        ValueReference,
+    };
+
+    pub type Instantiate = unsafe extern "C" fn(
+        FmiString,
+        c_int,
+        FmiString,
+        FmiString,
+        *const CallbackFunctions,
+        Boolean,
+        Boolean,
+    ) -> Component;
+    pub type FreeInstance = unsafe extern "C" fn(Component);
+    pub type SetupExperiment =
+        unsafe extern "C" fn(Component, Boolean, Real, Real, Boolean, Real) -> c_int;
+    /// EnterInitializationMode, ExitInitializationMode, Terminate, Reset.
+    pub type Plain = unsafe extern "C" fn(Component) -> c_int;
+    pub type GetReal =
+        unsafe extern "C" fn(Component, *const ValueReference, usize, *mut Real) -> c_int;
+    pub type GetInteger =
+        unsafe extern "C" fn(Component, *const ValueReference, usize, *mut Integer) -> c_int;
+    pub type SetReal =
+        unsafe extern "C" fn(Component, *const ValueReference, usize, *const Real) -> c_int;
+    /// SetInteger and SetBoolean (fmi2Boolean is an int).
+    pub type SetInteger =
+        unsafe extern "C" fn(Component, *const ValueReference, usize, *const Integer) -> c_int;
+    pub type SetString =
+        unsafe extern "C" fn(Component, *const ValueReference, usize, *const FmiString) -> c_int;
+    pub type DoStep = unsafe extern "C" fn(Component, Real, Real, Boolean) -> c_int;
+    pub type GetFmuState = unsafe extern "C" fn(Component, *mut FmuState) -> c_int;
+    pub type SetFmuState = unsafe extern "C" fn(Component, FmuState) -> c_int;
+    pub type FreeFmuState = unsafe extern "C" fn(Component, *mut FmuState) -> c_int;
+    pub type SerializedFmuStateSize =
+        unsafe extern "C" fn(Component, FmuState, *mut usize) -> c_int;
+    pub type SerializeFmuState =
+        unsafe extern "C" fn(Component, FmuState, *mut Byte, usize) -> c_int;
+    pub type DeSerializeFmuState =
+        unsafe extern "C" fn(Component, *const Byte, usize, *mut FmuState) -> c_int;
+}

@@ -86,8 +86,61 @@ pub fn printf_safe(message: &str) -> CString {
 /// The layer's instances.
 pub type Instance<M> = crate::instance::Instance<M, Host>;
 
-/// The GUID: a name-based (v5) UUID of this description's XML written with an
-/// empty GUID, made once per model.
+/// How a description writes the model's enumeration variables.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Dialect {
+    /// As FMI 2.0 says: `<Enumeration declaredType="…">`, which Simulink shows as
+    /// a drop-down list. The FMU ships this one.
+    Standard,
+    /// Each enumeration as an `Integer` over its items' codes, its type and items
+    /// named in the variable's description: for masters that drop Enumeration
+    /// variables, such as libcosim (its issue #246). The SSP package carries it.
+    IntegerEnumerations,
+}
+
+impl Dialect {
+    pub const ALL: [Dialect; 2] = [Dialect::Standard, Dialect::IntegerEnumerations];
+}
+
+/// Each dialect's GUID, made once per model.
+struct Guids {
+    standard: String,
+    integer_enumerations: String,
+}
+
+fn guids<M: Model>(info: &ModelInfo<M>) -> &Guids {
+    info.layer(0, |info| Guids {
+        standard: xml::guid_of(info, Dialect::Standard),
+        integer_enumerations: xml::guid_of(info, Dialect::IntegerEnumerations),
+    })
+}
+
+/// The GUID of the description in `dialect`: a name-based (v5) UUID of its XML
+/// written with an empty GUID, so it changes whenever that description does.
+pub fn guid_in<M: Model>(info: &ModelInfo<M>, dialect: Dialect) -> &str {
+    let g = guids(info);
+    match dialect {
+        Dialect::Standard => &g.standard,
+        Dialect::IntegerEnumerations => &g.integer_enumerations,
+    }
+}
+
+/// The GUID of the standard description, the one the FMU ships.
 pub fn guid<M: Model>(info: &ModelInfo<M>) -> &str {
-    info.layer(0, xml::guid_of)
+    guid_in(info, Dialect::Standard)
+}
+
+/// The GUIDs fmi2Instantiate accepts: one per dialect, since both describe this
+/// one binary (every enumeration is set with fmi2SetInteger either way).
+pub fn accepted_guids<M: Model>(info: &ModelInfo<M>) -> [&str; 2] {
+    Dialect::ALL.map(|d| guid_in(info, d))
+}
+
+/// The description in the integer-enumerations dialect, by its path under a
+/// generator's output directory.
+pub fn dialect_files<M: Model>(info: &ModelInfo<M>) -> [(&'static str, String); 1] {
+    [(
+        "integer-enumerations/modelDescription.xml",
+        xml::write_in(info, Dialect::IntegerEnumerations),
+    )]
 }

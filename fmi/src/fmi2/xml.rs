@@ -10,6 +10,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::Dialect;
 use crate::Model;
 use crate::info::ModelInfo;
 use crate::variable::{Causality, Range, Start, Value, Variable};
@@ -132,8 +133,8 @@ pub struct ScalarVariable {
 }
 
 /// The typed element inside a `ScalarVariable`; the variant name is the element
-/// name. The layer writes enumerations as `Integer` (see `scalar`); `Enumeration`
-/// is here to read other tools' descriptions.
+/// name. Enumerations are `Enumeration` in the standard dialect and `Integer` in
+/// the integer-enumerations one (see [`super::Dialect`]).
 #[derive(Debug, PartialEq, Serialize, Deserialize)]
 pub enum Element {
     Real {
@@ -201,7 +202,7 @@ fn integer_bound(b: Option<crate::variable::Bound>) -> Option<i32> {
     b.map(|b| b.value as i32)
 }
 
-fn scalar<M>(info: &ModelInfo<M>, v: &Variable<M>) -> ScalarVariable {
+fn scalar<M>(info: &ModelInfo<M>, v: &Variable<M>, dialect: Dialect) -> ScalarVariable {
     let start = v.start.clone();
     let mut description = v.description.clone();
     let element = match &v.value {
@@ -223,9 +224,16 @@ fn scalar<M>(info: &ModelInfo<M>, v: &Variable<M>) -> ScalarVariable {
                 _ => None,
             },
         },
-        // libcosim (FMI Library) drops Enumeration variables, so an enumeration is
-        // written as an Integer over its codes, its type and items named in the
-        // description; the type is still declared, and the layer still checks items.
+        Value::Enumeration(t, _) if dialect == Dialect::Standard => Element::Enumeration {
+            declared_type: (*t).to_owned(),
+            start: match start {
+                Some(Start::Integer(x)) => Some(x),
+                _ => None,
+            },
+        },
+        // For masters that drop Enumeration variables: an Integer over the codes,
+        // its type and items named in the description; the type is still declared,
+        // and the layer still refuses a code that is no item.
         Value::Enumeration(t, _) => {
             let ty = info.enum_type(t).expect("checked by ModelInfo::new");
             description = format!("{description} ({t}: {})", ty.listing());
@@ -263,7 +271,11 @@ fn scalar<M>(info: &ModelInfo<M>, v: &Variable<M>) -> ScalarVariable {
 }
 
 /// The description as typed structs, with `guid` in place.
-pub fn description<M: Model>(info: &ModelInfo<M>, guid: &str) -> ModelDescription {
+pub fn description<M: Model>(
+    info: &ModelInfo<M>,
+    guid: &str,
+    dialect: Dialect,
+) -> ModelDescription {
     let h = &info.header;
     let c = &h.capabilities;
     let outputs: Vec<Unknown> = info
@@ -314,7 +326,11 @@ pub fn description<M: Model>(info: &ModelInfo<M>, guid: &str) -> ModelDescriptio
         log_categories: crate::xml::log_categories(h),
         default_experiment: crate::xml::default_experiment(h),
         model_variables: ModelVariables {
-            variables: info.variables.iter().map(|v| scalar(info, v)).collect(),
+            variables: info
+                .variables
+                .iter()
+                .map(|v| scalar(info, v, dialect))
+                .collect(),
         },
         model_structure: ModelStructure {
             initial_unknowns: Unknowns {
@@ -330,12 +346,17 @@ pub fn parse(xml: &str) -> Result<ModelDescription, String> {
     quick_xml::de::from_str(xml).map_err(|e| format!("not an FMI 2.0 model description: {e}"))
 }
 
-/// `modelDescription.xml` with its GUID.
+/// `modelDescription.xml` with its GUID, as the FMU ships it.
 pub fn write<M: Model>(info: &ModelInfo<M>) -> String {
-    to_string(&description(info, super::guid(info)))
+    write_in(info, Dialect::Standard)
+}
+
+/// `modelDescription.xml` in `dialect`, with that dialect's GUID.
+pub fn write_in<M: Model>(info: &ModelInfo<M>, dialect: Dialect) -> String {
+    to_string(&description(info, super::guid_in(info, dialect), dialect))
 }
 
 /// The GUID: a v5 UUID of the description written without one.
-pub(crate) fn guid_of<M: Model>(info: &ModelInfo<M>) -> String {
-    crate::xml::token_of(&to_string(&description(info, "")))
+pub(crate) fn guid_of<M: Model>(info: &ModelInfo<M>, dialect: Dialect) -> String {
+    crate::xml::token_of(&to_string(&description(info, "", dialect)))
 }

@@ -392,7 +392,7 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
         function: f::INSTANTIATE_CO_SIMULATION.name,
         token_argument: "instantiationToken",
         token_name: "instantiationToken",
-        expected: super::instantiation_token(M::info()),
+        expected: &[super::instantiation_token(M::info())],
     };
     let check = || {
         if event_mode_used != FALSE {

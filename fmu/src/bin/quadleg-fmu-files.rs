@@ -1,6 +1,7 @@
 //! `quadleg-fmu-files --out DIR`: writes the FMU's generated files into DIR —
 //! `modelDescription.xml`, `documentation/index.html` and `parameters.md`, and the
-//! FMI 3.0 FMU's under `fmi3/` — for `cargo xtask fmu`, which packages them
+//! FMI 3.0 FMU's under `fmi3/`, and the description in the integer-enumerations
+//! dialect for the SSP package under `integer-enumerations/` — for `cargo xtask fmu`, which packages them
 //! without building the study.
 
 use std::process::ExitCode;
@@ -14,6 +15,11 @@ fn main() -> ExitCode {
         ),
         ("parameters.md", quadleg::config::params::markdown()),
     ];
-    let fmi3 = quadleg_fmi::fmi3::files(quadleg::model::variables::info());
-    quadleg_core::fmu::write_generated("quadleg-fmu-files", files.into_iter().chain(fmi3))
+    let info = quadleg::model::variables::info();
+    let fmi3 = quadleg_fmi::fmi3::files(info);
+    let dialect = quadleg_fmi::fmi2::dialect_files(info);
+    quadleg_core::fmu::write_generated(
+        "quadleg-fmu-files",
+        files.into_iter().chain(fmi3).chain(dialect),
+    )
 }

@@ -1,6 +1,7 @@
 //! `quadleg-plant-fmu-files --out DIR`: writes QuadLegPlant's generated files into
 //! DIR — `modelDescription.xml` and `documentation/index.html`, and the FMI 3.0
-//! FMU's under `fmi3/` — for `cargo xtask fmu`.
+//! FMU's under `fmi3/`, and the integer-enumerations dialect's description under
+//! `integer-enumerations/` — for `cargo xtask fmu`.
 
 use std::process::ExitCode;
 
@@ -15,6 +16,11 @@ fn main() -> ExitCode {
             quadleg_plant_fmu::docs::index_html(),
         ),
     ];
-    let fmi3 = quadleg_fmi::fmi3::files(quadleg_plant_fmu::variables::info());
-    quadleg_core::fmu::write_generated("quadleg-plant-fmu-files", files.into_iter().chain(fmi3))
+    let info = quadleg_plant_fmu::variables::info();
+    let fmi3 = quadleg_fmi::fmi3::files(info);
+    let dialect = quadleg_fmi::fmi2::dialect_files(info);
+    quadleg_core::fmu::write_generated(
+        "quadleg-plant-fmu-files",
+        files.into_iter().chain(fmi3).chain(dialect),
+    )
 }
