@@ -1,0 +1,50 @@
+//! The real-time tools where Linux's are not: a monotonic clock, relative
+//! sleeps, and a refusal for every real-time request.
+
+use std::sync::OnceLock;
+use std::time::{Duration, Instant};
+
+/// Why a request is refused here.
+const NOT_LINUX: &str =
+    "needs Linux (SCHED_FIFO, mlockall, sched_setaffinity and PR_SET_TIMERSLACK are Linux calls)";
+
+/// Monotonic ns since this process first asked. Not comparable between
+/// processes, unlike Linux's CLOCK_MONOTONIC: protocol 2 needs Linux.
+pub fn now_ns() -> u64 {
+    static ORIGIN: OnceLock<Instant> = OnceLock::new();
+    let origin = ORIGIN.get_or_init(Instant::now);
+    u64::try_from(origin.elapsed().as_nanos()).unwrap_or(u64::MAX)
+}
+
+/// Sleeps until [`now_ns`] reads `deadline_ns`.
+pub fn sleep_until(deadline_ns: u64) {
+    let now = now_ns();
+    if deadline_ns > now {
+        std::thread::sleep(Duration::from_nanos(deadline_ns - now));
+    }
+}
+
+/// Busy-waits until `deadline_ns`.
+pub fn spin_until(deadline_ns: u64) {
+    while now_ns() < deadline_ns {
+        std::hint::spin_loop();
+    }
+}
+
+pub fn set_fifo(priority: i32) -> Result<(), String> {
+    Err(format!(
+        "SCHED_FIFO priority {priority} refused: {NOT_LINUX}"
+    ))
+}
+
+pub fn pin_to(cpu: usize) -> Result<(), String> {
+    Err(format!("CPU affinity {cpu} refused: {NOT_LINUX}"))
+}
+
+pub fn lock_memory() -> Result<(), String> {
+    Err(format!("mlockall refused: {NOT_LINUX}"))
+}
+
+pub fn tight_timer_slack() -> Result<(), String> {
+    Err(format!("timer slack refused: {NOT_LINUX}"))
+}
