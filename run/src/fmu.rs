@@ -145,9 +145,18 @@ impl Fmu {
             .co_simulation
             .as_ref()
             .ok_or_else(|| format!("{} is not a co-simulation FMU", archive.display()))?;
-        let so = dir
-            .join("binaries/linux64")
-            .join(format!("{}.so", cs.model_identifier));
+        // The binary of the platform this runner was built for.
+        let platform = quadleg_fmi::Platform::current()
+            .ok_or("quadleg-run was built for a platform that the FMUs carry no binary for")?;
+        let so = dir.join(platform.binary(2, &cs.model_identifier));
+        if !so.is_file() {
+            return Err(format!(
+                "{} carries no binary for {} ({}): is it an FMU of another platform?",
+                archive.display(),
+                platform.fmi2_folder(),
+                platform.rust_target()
+            ));
+        }
         // SAFETY: loading a library runs its initialisers; an FMU is trusted code
         // the user chose to run, as in every FMI master.
         let library = unsafe { libloading::Library::new(&so) }
