@@ -509,7 +509,7 @@ fn sequence(seed: u64) {
                         let mut junk: Vec<c_char> = bytes.clone();
                         if rng.bool() && !junk.is_empty() {
                             let i = rng.usize(..junk.len());
-                            junk[i] = rng.i8(..);
+                            junk[i] = rng.u8(..) as c_char;
                             junk.truncate(rng.usize(..=junk.len()));
                         }
                         let mut s: FmuState = std::ptr::null_mut();

@@ -11,6 +11,11 @@ use std::time::{Duration, Instant};
 /// The environment variable that carries the case to the child.
 pub const CASE: &str = "QUADLEG_CHILD_CASE";
 
+/// The command that runs this test binary when it cannot run by itself, such as
+/// `qemu-aarch64 -L /usr/aarch64-linux-gnu` for an aarch64 build here: words
+/// separated by spaces, put before the binary's path.
+pub const RUNNER: &str = "QUADLEG_TEST_RUNNER";
+
 /// In the child, the case to run; `None` in the parent's own run.
 pub fn case() -> Option<String> {
     std::env::var(CASE).ok()
@@ -20,7 +25,18 @@ pub fn case() -> Option<String> {
 /// process with `case`: its exit status and stderr, or `None` when it outlived
 /// `limit` and was killed.
 pub fn in_child(test: &str, case: &str, limit: Duration) -> Option<(ExitStatus, String)> {
-    let mut child = Command::new(std::env::current_exe().expect("a test binary"))
+    let exe = std::env::current_exe().expect("a test binary");
+    let runner = std::env::var(RUNNER).unwrap_or_default();
+    let mut words = runner.split_whitespace();
+    let mut cmd = match words.next() {
+        Some(program) => {
+            let mut cmd = Command::new(program);
+            cmd.args(words).arg(exe);
+            cmd
+        }
+        None => Command::new(exe),
+    };
+    let mut child = cmd
         .args(["--exact", test, "--nocapture", "--test-threads=1"])
         .env(CASE, case)
         .stdout(Stdio::null())

@@ -9,4 +9,5 @@
 
 pub mod child;
 pub mod host;
+#[cfg(unix)]
 pub mod process;
