@@ -6,9 +6,13 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
+use quadleg_fmi::Platform;
+
+mod cross;
 mod fmi3;
 mod fmi_sim;
 mod package;
+mod platforms;
 mod ssp;
 mod zenohd;
 
@@ -19,7 +23,11 @@ const USAGE: &str = "usage: cargo xtask <command>
 commands:
   test    format check, clippy, every Rust test, then the Python tests
   fmu     build and package target/fmu/: QuadLegController.fmu, QuadLegPlant.fmu,
-          QuadLegSystem.ssp
+          QuadLegSystem.ssp, each with x86_64-linux, aarch64-linux and
+          x86_64-windows binaries (installs the cross toolchain on first use)
+  fmu --host-only  the same with this machine's binary only, for quick local work
+  cross   the robot computer's binaries for aarch64: quadleg-plant, quadleg-run
+          and quadleg-bridge in target/cross/ (not part of `test`)
   bench   every criterion benchmark, then fmpy's, the bridge's and the real-time benchmarks
   generate  rewrite the generated contracts: docs/ipc.md's tables, python/quadleg_ipc.py,
           urdf/quadleg_leg.urdf, docs/figures/leg_nominal.png, modelDescription/
@@ -34,10 +42,18 @@ fn main() -> ExitCode {
     let result = match args.first().map(String::as_str) {
         Some("test") => test(),
         Some("bench") => bench(),
-        Some("fmu") => fmu().map(|path| println!("xtask: wrote {}", path.display())),
+        Some("fmu") => match args.get(1).map(String::as_str) {
+            None => fmu(&Platform::ALL),
+            Some("--host-only") => fmu(&[Platform::X86_64Linux]),
+            Some(other) => Err(format!("fmu takes --host-only or nothing, not `{other}`")),
+        }
+        .map(|path| println!("xtask: wrote {}", path.display())),
+        Some("cross") => platforms::robot_binaries(true).map(|_| ()),
         Some("fuzz") => fuzz(args.get(1).map_or("5000", String::as_str)),
         Some("generate") => generate(),
-        Some("fmi-sim") => fmu().and_then(|fmu| fmi_sim::check(&venv()?, &fmu)),
+        Some("fmi-sim") => {
+            fmu(&[Platform::X86_64Linux]).and_then(|fmu| fmi_sim::check(&venv()?, &fmu))
+        }
         Some("-h" | "--help") => {
             println!("{USAGE}");
             Ok(())
@@ -93,10 +109,16 @@ fn test() -> Result {
         "-D",
         "warnings",
     ]))?;
-    // The runner's tests load the packaged FMU, so it is packaged first.
-    let fmu = fmu()?;
+    // The runner's tests load the packaged FMU, so it is packaged first, with
+    // every platform's binary.
+    let fmu = fmu(&Platform::ALL)?;
     run(cargo().args(["test", "--workspace", "--release"]))?;
     processes(false)?;
+    // Each platform's binaries, run: the FMU crates' tests for aarch64 under
+    // qemu here, the FMI host and the robot binaries by test_platforms.py.
+    let hosts = platforms::hosts()?;
+    platforms::aarch64_tests()?;
+    let robot = platforms::robot_binaries(false)?;
     let python = venv()?;
     debian(&[
         ("stress-ng", "stress-ng"),
@@ -132,7 +154,8 @@ fn test() -> Result {
             target.join("release").join("quadleg-bridge"),
         )
         .env("QUADLEG_RUN", target.join("release").join("quadleg-run"))
-        .env("QUADLEG_ZENOHD", zenohd))
+        .env("QUADLEG_ZENOHD", zenohd)
+        .env("QUADLEG_PLATFORMS", platforms::describe(&hosts, &robot)))
 }
 
 /// Builds the binaries the Python tests start (`quadleg-plant`, `quadleg-bridge`,
@@ -185,7 +208,7 @@ fn generate() -> Result {
             "leg_picture",
         ])
         .env("QUADLEG_REGENERATE", "1"))?;
-    fmu().map(|_| ())
+    fmu(&[Platform::X86_64Linux]).map(|_| ())
 }
 
 /// The hostile-host test's random sequences, `n` of them.
@@ -210,7 +233,7 @@ fn fuzz(n: &str) -> Result {
 
 fn bench() -> Result {
     run(cargo().args(["bench", "--workspace"]))?;
-    let fmu = fmu()?;
+    let fmu = fmu(&[Platform::X86_64Linux])?;
     processes(true)?;
     let python = venv()?;
     run(Command::new(&python)
@@ -250,14 +273,20 @@ fn debian(needed: &[(&str, &str)]) -> Result {
         .filter(|(cmd, _)| !on_path(cmd))
         .map(|(_, pkg)| *pkg)
         .collect();
-    if missing.is_empty() {
+    apt_install(&missing)
+}
+
+/// Installs Debian packages with apt-get (nothing when `packages` is empty).
+fn apt_install(packages: &[&str]) -> Result {
+    if packages.is_empty() {
         return Ok(());
     }
+    let missing = packages;
     eprintln!("xtask: installing Debian packages {missing:?}");
     run(Command::new("apt-get").args(["update", "-qq"]))?;
     run(Command::new("apt-get")
         .args(["install", "-y", "-qq", "--no-install-recommends"])
-        .args(&missing)
+        .args(missing)
         .env("DEBIAN_FRONTEND", "noninteractive"))
 }
 
@@ -300,11 +329,12 @@ fn refresh(path: &Path, text: &str) -> Result {
     Ok(())
 }
 
-/// Builds both FMUs' cdylibs and generators, regenerates `modelDescription/`, and
-/// writes `target/fmu/QuadLegController.fmu`, `target/fmu/QuadLegPlant.fmu` and
+/// Builds both FMUs' cdylibs for `platforms` and the generators, regenerates
+/// `modelDescription/`, and writes `target/fmu/QuadLegController.fmu`,
+/// `target/fmu/QuadLegPlant.fmu`, their FMI 3.0 twins and
 /// `target/fmu/QuadLegSystem.ssp`. Returns the controller's path.
-fn fmu() -> Result<PathBuf> {
-    let built = package::build_all(&root())?;
+fn fmu(platforms: &[Platform]) -> Result<PathBuf> {
+    let built = package::build_all(&root(), platforms)?;
     let controller = built.first().expect("the controller is built first");
     let out = controller.fmu.clone();
     ssp::write(&root(), &built)?;

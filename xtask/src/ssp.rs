@@ -7,14 +7,13 @@
 //! disagree with the FMUs it packages.
 
 use std::collections::BTreeMap;
-use std::fs;
 use std::path::Path;
 
 use quadleg_fmi::fmi2::xml::{Element, ModelDescription};
 use serde::Serialize;
 
 use crate::Result;
-use crate::package::{Built, target_dir, zip};
+use crate::package::{Built, target_dir, zip, zip_bytes};
 
 /// The system's name, and the archive's.
 const NAME: &str = "QuadLegSystem";
@@ -344,7 +343,7 @@ fn code(md: &ModelDescription, name: &str, item: &str) -> Result<i32> {
 
 /// The component for one FMU: the connectors the system wires and its parameters.
 fn component(name: &'static str, built: &Built) -> Result<Component> {
-    let md = quadleg_fmi::fmi2::xml::parse(&built.description)?;
+    let md = quadleg_fmi::fmi2::xml::parse(&built.integer_description)?;
     let mut connectors = Vec::new();
     let recorded = RECORDED
         .iter()
@@ -398,7 +397,7 @@ fn component(name: &'static str, built: &Built) -> Result<Component> {
 
 /// `SystemStructure.ssd` for the controller and the plant.
 fn ssd(controller: &Built, plant: &Built) -> Result<String> {
-    let md = quadleg_fmi::fmi2::xml::parse(&controller.description)?;
+    let md = quadleg_fmi::fmi2::xml::parse(&controller.integer_description)?;
     let ssd = Ssd {
         ssd: "http://ssp-standard.org/SSP1/SystemStructureDescription",
         ssc: "http://ssp-standard.org/SSP1/SystemStructureCommon",
@@ -456,22 +455,18 @@ pub fn write(root: &Path, built: &[Built]) -> Result {
     };
     let (controller, plant) = (find("QuadLegController")?, find("QuadLegPlant")?);
     let ssd = ssd(controller, plant)?;
-    let fmus: Vec<Vec<u8>> = [controller, plant]
-        .iter()
-        .map(|b| fs::read(&b.fmu).map_err(|e| format!("{}: {e}", b.fmu.display())))
-        .collect::<Result<_>>()?;
+    // Each FMU's own copy: the same binaries and GUID-checked description, in
+    // the integer-enumerations dialect, since libcosim drops Enumeration
+    // variables and could not set `plant = external` otherwise.
+    let mut entries = vec![("SystemStructure.ssd".to_owned(), ssd.into_bytes())];
+    for b in [controller, plant] {
+        entries.push((
+            format!("resources/{}.fmu", b.spec.identifier),
+            zip_bytes(&b.entries(2, b.integer_description.as_bytes())?)?,
+        ));
+    }
     let out = target_dir(root).join("fmu").join(format!("{NAME}.ssp"));
-    zip(
-        &out,
-        &[
-            ("SystemStructure.ssd".into(), ssd.as_bytes()),
-            (
-                format!("resources/{}.fmu", controller.spec.identifier),
-                &fmus[0],
-            ),
-            (format!("resources/{}.fmu", plant.spec.identifier), &fmus[1]),
-        ],
-    )?;
+    zip(&out, &entries)?;
     eprintln!("xtask: wrote {}", out.display());
     Ok(())
 }
