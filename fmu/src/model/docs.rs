@@ -60,9 +60,12 @@ integrate the plant from t<sub>k</sub> to t<sub>k+1</sub> with that torque held
 <ol>
 <li>Add an <b>FMU Import</b> block (Simulink Extras / FMU Import, or type "FMU" in
 the library browser) and select <code>QuadLegController.fmu</code>. It imports as a
-co-simulation FMU.</li>
-<li>On the <b>Parameters</b> tab set <code>controller</code> (SMC, TJ, ATJ) and
-<code>plant</code>; every other parameter has the paper's default.</li>
+co-simulation FMU. The archive carries binaries for Windows x86-64
+(<code>win64</code>), Linux x86-64 (<code>linux64</code>) and Linux aarch64
+(<code>aarch64-linux</code>); Simulink loads its own platform's.</li>
+<li>On the <b>Parameters</b> tab choose <code>controller</code> (SMC, TJ, ATJ) and
+<code>plant</code> (embedded, external, shm) from their drop-down lists (both are
+Enumerations); every other parameter has the paper's default.</li>
 <li>Set the block's sample time (or the model's fixed step) to 0.001 s or a whole
 multiple of <code>control_period</code>, and the stop time to at most
 <code>path.duration</code> if you use the default path.</li>
