@@ -9,49 +9,30 @@
 
 use std::cell::RefCell;
 use std::collections::VecDeque;
-use std::ffi::{CStr, CString, c_char, c_int, c_void};
+use std::ffi::{CString, c_char, c_int, c_void};
 use std::path::Path;
 
 use fmi_schema::fmi2::{Causality, Fmi2ModelDescription, ScalarVariable, ScalarVariableElement};
 use quadleg_fmi::fmi2::ffi::{
     CallbackFunctions, Component, ComponentEnvironment, FmiString, ValueReference, callbacks_with,
+    types,
 };
-
-type Instantiate = unsafe extern "C" fn(
-    FmiString,
-    c_int,
-    FmiString,
-    FmiString,
-    *const CallbackFunctions,
-    c_int,
-    c_int,
-) -> Component;
-type Free = unsafe extern "C" fn(Component);
-type Setup = unsafe extern "C" fn(Component, c_int, f64, f64, c_int, f64) -> c_int;
-type Plain = unsafe extern "C" fn(Component) -> c_int;
-type GetReal = unsafe extern "C" fn(Component, *const ValueReference, usize, *mut f64) -> c_int;
-type GetInt = unsafe extern "C" fn(Component, *const ValueReference, usize, *mut c_int) -> c_int;
-type SetReal = unsafe extern "C" fn(Component, *const ValueReference, usize, *const f64) -> c_int;
-type SetInt = unsafe extern "C" fn(Component, *const ValueReference, usize, *const c_int) -> c_int;
-type SetString =
-    unsafe extern "C" fn(Component, *const ValueReference, usize, *const FmiString) -> c_int;
-type DoStep = unsafe extern "C" fn(Component, f64, f64, c_int) -> c_int;
 
 /// The FMI functions the runner calls, resolved from the FMU's binary.
 struct Functions {
-    instantiate: Instantiate,
-    free: Free,
-    setup: Setup,
-    enter_init: Plain,
-    exit_init: Plain,
-    terminate: Plain,
-    get_real: GetReal,
-    get_integer: GetInt,
-    set_real: SetReal,
-    set_integer: SetInt,
-    set_boolean: SetInt,
-    set_string: SetString,
-    do_step: DoStep,
+    instantiate: types::Instantiate,
+    free: types::FreeInstance,
+    setup: types::SetupExperiment,
+    enter_init: types::Plain,
+    exit_init: types::Plain,
+    terminate: types::Plain,
+    get_real: types::GetReal,
+    get_integer: types::GetInteger,
+    set_real: types::SetReal,
+    set_integer: types::SetInteger,
+    set_boolean: types::SetInteger,
+    set_string: types::SetString,
+    do_step: types::DoStep,
 }
 
 /// A variable's base type, as far as setting it goes.
@@ -233,14 +214,8 @@ unsafe extern "C" fn log_message(
     category: FmiString,
     message: FmiString,
 ) {
-    let text = |p: FmiString| {
-        if p.is_null() {
-            String::new()
-        } else {
-            // SAFETY: the FMU passes NUL-terminated strings, valid for the call.
-            unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
-        }
-    };
+    // SAFETY: the FMU passes NULL or NUL-terminated strings, valid for the call.
+    let text = |p: FmiString| unsafe { quadleg_fmi::fmi2::ffi::text(p) };
     // SAFETY: `env` is the `Messages` of the instance, which outlives it (see
     // `Slave::new`); the runner calls each instance from one thread.
     let messages = unsafe { &*(env as *const Messages) };

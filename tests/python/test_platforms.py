@@ -7,11 +7,14 @@ statuses and messages. The aarch64 plant and runner run under qemu in real time.
 
 `cargo xtask test` builds the hosts and says where they are in QUADLEG_PLATFORMS."""
 
+import contextlib
 import json
 import os
 import re
 import struct
 import subprocess
+import threading
+import uuid
 import zipfile
 from pathlib import Path
 
@@ -28,6 +31,29 @@ EXTENSION = {"x86_64-linux": "so", "aarch64-linux": "so", "x86_64-windows": "dll
 RELATIVE = 1e-12
 # Seconds an emulated run may take before the test calls it hung.
 LIMIT = 600
+
+
+@contextlib.contextmanager
+def serving(argv, env=None):
+    """A plant process started with `argv`, once it says it is serving; its
+    stderr drained on a thread; stopped by its PID at the end."""
+    p = subprocess.Popen(argv, stderr=subprocess.PIPE, text=True, env=env)
+    try:
+        # Under Wine, iceoryx2 logs the missing GetFinalPathNameByHandleA first.
+        seen = []
+        while not any("serving" in line for line in seen):
+            line = p.stderr.readline()
+            assert line, f"the plant exited: {seen[-5:]}"
+            seen.append(line)
+        threading.Thread(target=p.stderr.read, daemon=True).start()
+        yield p
+    finally:
+        p.terminate()
+        try:
+            p.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            p.wait()
 
 
 def hosts():
@@ -55,6 +81,16 @@ def test_every_fmu_carries_all_three_platforms_and_one_description(archive, fmi)
     assert names.count("modelDescription.xml") == 1
     # Nothing else under binaries/: no stray platform, no debug files.
     assert sorted(n for n in names if n.startswith("binaries/")) == sorted(found.values())
+
+
+@pytest.mark.parametrize("fmi2,fmi3", [(FMU, FMU3), (PLANT_FMU, PLANT_FMU3)])
+def test_the_fmi3_archives_carry_the_very_binaries_the_host_runs(fmi2, fmi3):
+    """One cdylib exports both standards: the FMI 3.0 archive's binaries are the
+    FMI 2.0 archive's byte for byte, so running one runs the other."""
+    a, _ = binaries(fmi2, 2)
+    b, _ = binaries(fmi3, 3)
+    for t in TUPLES:
+        assert zipfile.ZipFile(fmi2).read(a[t]) == zipfile.ZipFile(fmi3).read(b[t]), t
 
 
 def test_the_ssp_copies_carry_all_three_platforms_too(tmp_path):
@@ -257,35 +293,10 @@ def test_shm_mode_works_on_windows_against_the_windows_plant_process(unpacked, n
     """iceoryx2 0.10 supports Windows: the FMU's DLL in shm mode, driven by the
     Windows host, against `quadleg-plant.exe`, both under Wine, gives the native
     embedded run's numbers (the plant is the same RK4)."""
-    import uuid
-
     h = hosts()["x86_64-windows"]
-    env = {**os.environ, **h["env"]}
     leg = f"win{uuid.uuid4().hex[:8]}"
-    plant = subprocess.Popen(
-        h["runner"] + [PLATFORMS["windows_plant"], "--leg", leg],
-        stderr=subprocess.PIPE,
-        text=True,
-        env=env,
-    )
-    try:
-        # iceoryx2 logs Wine's missing GetFinalPathNameByHandleA on the way.
-        seen = []
-        while not any("serving" in line for line in seen):
-            line = plant.stderr.readline()
-            assert line, f"the Windows plant exited: {seen[-5:]}"
-            seen.append(line)
-        import threading
-
-        threading.Thread(target=plant.stderr.read, daemon=True).start()
+    with serving(h["runner"] + [PLATFORMS["windows_plant"], "--leg", leg], {**os.environ, **h["env"]}):
         other = host("x86_64-windows", "shm", unpacked["QuadLegController"], leg, "ATJ")
-    finally:
-        plant.terminate()
-        try:
-            plant.wait(timeout=30)
-        except subprocess.TimeoutExpired:
-            plant.kill()
-            plant.wait()
     native = [l for l in native_runs["ATJ"] if not l.startswith("state ")]
     worst = agree(native, other, "x86_64-windows shm")
     print(f"x86_64-windows shm: largest relative difference {worst:.3g}")
@@ -319,23 +330,9 @@ CONTROLLER = "SMC"
 def realtime_run(tmp_path, tag, prefix, plant, run):
     """A real-time run of the packaged FMU on `plant` and `run` (both started
     through `prefix`): the trace and the stats."""
-    import threading
-    import uuid
-
     leg = f"{tag}{uuid.uuid4().hex[:8]}"
     stats, tr = tmp_path / f"{tag}.json", tmp_path / f"{tag}.csv"
-    p = subprocess.Popen(
-        prefix + [str(plant), "--leg", leg, "--real-time", "--period", str(PERIOD)],
-        stderr=subprocess.PIPE,
-        text=True,
-    )
-    try:
-        seen = []
-        while not any("serving" in line for line in seen):
-            line = p.stderr.readline()
-            assert line, f"the plant exited: {seen}"
-            seen.append(line)
-        threading.Thread(target=p.stderr.read, daemon=True).start()
+    with serving(prefix + [str(plant), "--leg", leg, "--real-time", "--period", str(PERIOD)]):
         r = subprocess.run(
             prefix
             + [str(run), "--leg", leg, "--fmu", str(FMU), "--set", f"control_period={PERIOD}"]
@@ -346,13 +343,6 @@ def realtime_run(tmp_path, tag, prefix, plant, run):
             timeout=LIMIT,
         )
         assert r.returncode == 0, r.stderr[-3000:]
-    finally:
-        p.terminate()
-        try:
-            p.wait(timeout=30)
-        except subprocess.TimeoutExpired:
-            p.kill()
-            p.wait()
     return trace(tr), json.loads(stats.read_text())
 
 

@@ -94,6 +94,22 @@ pub fn callbacks_with(logger: FixedLogger, environment: ComponentEnvironment) ->
     }
 }
 
+/// A C string a host or an FMU passed, as text: NULL reads as empty, bytes that
+/// are not UTF-8 lossily. For hosts' loggers.
+///
+/// # Safety
+/// `p` is NULL or a NUL-terminated string that lives for the call.
+pub unsafe fn text(p: FmiString) -> String {
+    if p.is_null() {
+        String::new()
+    } else {
+        // SAFETY: non-NULL, and NUL-terminated by the caller's promise.
+        unsafe { std::ffi::CStr::from_ptr(p) }
+            .to_string_lossy()
+            .into_owned()
+    }
+}
+
 /// The C signatures of the FMI 2.0 functions (fmi2FunctionTypes.h' `…TYPE`
 /// typedefs), for hosts that load an FMU's binary: each name is the function's
 /// without `fmi2`. Statuses are `c_int` here, not [`Status`], so that a

@@ -17,7 +17,7 @@
 //! exact doubles back. The host exits 1 when the FMU does something it must not.
 
 use std::cell::RefCell;
-use std::ffi::{CStr, CString, c_int, c_void};
+use std::ffi::{CString, c_int, c_void};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -180,14 +180,8 @@ unsafe extern "C" fn logger(
     _category: FmiString,
     message: FmiString,
 ) {
-    let text = |p: FmiString| {
-        if p.is_null() {
-            String::new()
-        } else {
-            // SAFETY: the FMU passes NUL-terminated strings; NULL is handled above.
-            unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
-        }
-    };
+    // SAFETY: the FMU passes NULL or NUL-terminated strings, valid for the call.
+    let text = |p: FmiString| unsafe { quadleg_fmi::fmi2::ffi::text(p) };
     LOG.with(|l| {
         l.borrow_mut()
             .push(format!("{status:?}: {}", text(message)))
@@ -286,8 +280,8 @@ fn run(dir: &Path, controller: &str, shm_leg: Option<&str>) -> Result {
         set_int(&fmu, c, "plant", fmu.code("plant", "shm")?)?;
         let vr = fmu.vr("leg")?;
         let leg = CString::new(leg).map_err(|e| e.to_string())?;
-        // SAFETY: a live instance and a one-element array of a C string.
         check(
+            // SAFETY: a live instance and a one-element array of a C string.
             unsafe { (fmu.f.set_string)(c, &vr, 1, &leg.as_ptr()) },
             "fmi2SetString",
         )?;
