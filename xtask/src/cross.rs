@@ -3,7 +3,8 @@
 //! Each platform gets one cargo call per command, in its own target directory
 //! under `target/`, so a second run rebuilds nothing:
 //!
-//! - **x86-64 Linux** (the host): the workspace's toolchain, linked by zig through
+//! - **x86-64 Linux** (the FMU libraries of this machine): the workspace's
+//!   toolchain, linked by zig through
 //!   `cargo-zigbuild` against glibc 2.28, so that the library loads on RHEL 8,
 //!   Ubuntu 20.04 and JetPack 5 as well as on this Debian 12.
 //! - **aarch64 Linux**: rustup's `aarch64-unknown-linux-gnu` target when it is
@@ -123,7 +124,7 @@ impl Toolchain {
         } else {
             // cargo-zigbuild runs cargo ($CARGO) with zig as the linker, for the
             // glibc version named after the triple.
-            let mut cmd = Command::new(dir().join("bin").join("cargo-zigbuild"));
+            let mut cmd = Command::new(zigbuild_path());
             cmd.arg(match subcommand {
                 "build" => "zigbuild",
                 other => other,
@@ -149,11 +150,115 @@ impl Toolchain {
         }
         Ok(cmd)
     }
+}
 
-    /// The command that runs one of this platform's executables here: directly,
-    /// under qemu-user, or under Wine.
-    pub fn runner(&self) -> Result<Vec<String>> {
-        runner(self.platform)
+/// What is built for `platform`, all in one cargo call so that its dependencies
+/// are resolved, and built, once: the FMU libraries everywhere; for aarch64 also
+/// the FMU crates' tests, the FMI host and the robot binaries; for Windows the
+/// FMI host and the lock-step plant process (for shm mode). `cargo xtask fmu` and
+/// `cargo xtask test` make the same call, so both ship the same libraries.
+fn selection(platform: Platform) -> &'static [&'static str] {
+    match platform {
+        Platform::X86_64Linux => &["-p", "quadleg-fmu", "-p", "quadleg-plant-fmu", "--lib"],
+        Platform::Aarch64Linux => &[
+            "-p",
+            "quadleg-fmu",
+            "-p",
+            "quadleg-plant-fmu",
+            "-p",
+            "quadleg-testkit",
+            "-p",
+            "quadleg-plant",
+            "-p",
+            "quadleg-run",
+            // The plant's default `urdf` is not what the FMU links.
+            "--no-default-features",
+            "--lib",
+            "--tests",
+            "--bin",
+            "quadleg-fmi-host",
+            "--bin",
+            "quadleg-plant",
+            "--bin",
+            "quadleg-run",
+        ],
+        Platform::X86_64Windows => &[
+            "-p",
+            "quadleg-fmu",
+            "-p",
+            "quadleg-plant-fmu",
+            "-p",
+            "quadleg-testkit",
+            "-p",
+            "quadleg-plant",
+            "--no-default-features",
+            "--lib",
+            "--bin",
+            "quadleg-fmi-host",
+            "--bin",
+            "quadleg-plant",
+        ],
+    }
+}
+
+/// One executable cargo built: its package and whether it is a test harness.
+pub struct Executable {
+    pub package: String,
+    pub test: bool,
+    pub path: PathBuf,
+    /// The package's directory, where cargo runs its tests.
+    pub manifest_dir: PathBuf,
+}
+
+/// Builds everything for `platform` (see [`selection`]); the executables it
+/// built or found fresh.
+pub fn build(platform: Platform) -> Result<Vec<Executable>> {
+    let toolchain = Toolchain::get(platform)?;
+    let mut cmd = toolchain.cargo("build")?;
+    cmd.args(selection(platform))
+        .arg("--message-format=json-render-diagnostics")
+        .stdout(std::process::Stdio::piped());
+    let shown = format!("{cmd:?}").replace('"', "");
+    eprintln!("xtask: $ {shown}");
+    let out = cmd
+        .output()
+        .map_err(|e| format!("cannot start {shown}: {e}"))?;
+    if !out.status.success() {
+        return Err(format!("{shown} failed ({})", out.status));
+    }
+    let mut found = Vec::new();
+    for line in String::from_utf8_lossy(&out.stdout).lines() {
+        let Ok(m) = serde_json::from_str::<serde_json::Value>(line) else {
+            continue;
+        };
+        let (Some("compiler-artifact"), Some(exe)) =
+            (m["reason"].as_str(), m["executable"].as_str())
+        else {
+            continue;
+        };
+        let manifest = PathBuf::from(m["manifest_path"].as_str().unwrap_or_default());
+        found.push(Executable {
+            package: package_name(m["package_id"].as_str().unwrap_or_default()),
+            test: m["profile"]["test"].as_bool().unwrap_or(false),
+            path: PathBuf::from(exe),
+            manifest_dir: manifest.parent().map(Path::to_path_buf).unwrap_or_default(),
+        });
+    }
+    Ok(found)
+}
+
+/// The package name in a cargo package id (`path+file:///…/fmu#quadleg-fmu@0.1.0`
+/// or `…/fmu#0.1.0` when the name is the directory's).
+fn package_name(id: &str) -> String {
+    let tail = id.rsplit('#').next().unwrap_or(id);
+    match tail.split_once('@') {
+        Some((name, _)) => name.to_owned(),
+        None => id
+            .split('#')
+            .next()
+            .and_then(|p| p.rsplit('/').next())
+            .unwrap_or(id)
+            .to_owned(),
     }
 }
 
@@ -218,22 +323,34 @@ fn zig_path() -> PathBuf {
     dir().join("zig").join("zig")
 }
 
-/// Installs cargo-zigbuild (crates.io) and zig (PyPI) under `target/cross/` once.
+/// cargo-zigbuild, where `cargo install` puts it: `$CARGO_HOME/bin`.
+fn zigbuild_path() -> PathBuf {
+    let home = env::var_os("CARGO_HOME").map_or_else(
+        || PathBuf::from(env::var_os("HOME").unwrap_or_default()).join(".cargo"),
+        PathBuf::from,
+    );
+    home.join("bin").join("cargo-zigbuild")
+}
+
+/// Installs cargo-zigbuild (crates.io, into cargo's own bin directory, as any
+/// `cargo install`) and zig (PyPI, under `target/cross/`) when missing or not the
+/// pinned version.
 fn zigbuild() -> Result {
-    let bin = dir().join("bin").join("cargo-zigbuild");
-    if !bin.is_file() {
+    let bin = zigbuild_path();
+    let installed = Command::new(&bin)
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| String::from_utf8_lossy(&o.stdout).contains(ZIGBUILD_VERSION));
+    if !installed {
         run(
-            Command::new(env::var_os("CARGO").unwrap_or_else(|| "cargo".into()))
-                .args([
-                    "install",
-                    "--locked",
-                    "--quiet",
-                    "cargo-zigbuild",
-                    "--version",
-                ])
-                .arg(ZIGBUILD_VERSION)
-                .arg("--root")
-                .arg(dir()),
+            Command::new(env::var_os("CARGO").unwrap_or_else(|| "cargo".into())).args([
+                "install",
+                "--locked",
+                "--quiet",
+                "cargo-zigbuild",
+                "--version",
+                ZIGBUILD_VERSION,
+            ]),
         )?;
     }
     let zig = zig_path();
@@ -265,6 +382,18 @@ fn glob_zig(venv: &Path) -> Option<PathBuf> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn package_ids_name_their_package() {
+        assert_eq!(
+            package_name("path+file:///work/main/fmu#quadleg-fmu@0.1.0"),
+            "quadleg-fmu"
+        );
+        assert_eq!(
+            package_name("path+file:///work/main/testkit#0.1.0"),
+            "testkit"
+        );
+    }
 
     #[test]
     fn a_missing_toolchain_names_every_package_and_the_way_out() {

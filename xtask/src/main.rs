@@ -48,7 +48,7 @@ fn main() -> ExitCode {
             Some(other) => Err(format!("fmu takes --host-only or nothing, not `{other}`")),
         }
         .map(|path| println!("xtask: wrote {}", path.display())),
-        Some("cross") => platforms::robot_binaries(true).map(|_| ()),
+        Some("cross") => platforms::robot_binaries().map(|_| ()),
         Some("fuzz") => fuzz(args.get(1).map_or("5000", String::as_str)),
         Some("generate") => generate(),
         Some("fmi-sim") => {
@@ -118,7 +118,7 @@ fn test() -> Result {
     // qemu here, the FMI host and the robot binaries by test_platforms.py.
     let hosts = platforms::hosts()?;
     platforms::aarch64_tests()?;
-    let robot = platforms::robot_binaries(false)?;
+    let robot = cross::release_dir(Platform::Aarch64Linux);
     let python = venv()?;
     debian(&[
         ("stress-ng", "stress-ng"),

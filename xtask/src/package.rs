@@ -10,7 +10,7 @@ use std::process::Command;
 
 use quadleg_fmi::Platform;
 
-use crate::cross::{self, Toolchain};
+use crate::cross;
 use crate::{Result, cargo, debian, refresh, run};
 
 /// The most a shipped FMU library may weigh, per platform: Windows DLLs carry
@@ -130,13 +130,7 @@ pub fn build_all(root: &Path, platforms: &[Platform]) -> Result<Vec<Built>> {
 /// Builds both FMU libraries for `platform` and strips them into
 /// `target/fmu/staging/<platform>/`: their paths, in [`FMUS`]' order.
 fn build_libraries(platform: Platform) -> Result<Vec<PathBuf>> {
-    let toolchain = Toolchain::get(platform)?;
-    let mut cmd = toolchain.cargo("build")?;
-    for spec in &FMUS {
-        cmd.args(["--package", spec.package]);
-    }
-    cmd.arg("--lib");
-    run(&mut cmd)?;
+    cross::build(platform)?;
     let strip = strip_for(platform)?;
     let staging = target_dir(&crate::root())
         .join("fmu")

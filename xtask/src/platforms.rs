@@ -21,8 +21,8 @@ pub struct Host {
     pub host: PathBuf,
 }
 
-/// The FMI host for every platform but this one, built with that platform's
-/// toolchain (this machine's is `target/release/quadleg-fmi-host`).
+/// The FMI host for every platform but this one, as the FMUs' build for that
+/// platform left it (this machine's is `target/release/quadleg-fmi-host`).
 pub fn hosts() -> Result<Vec<Host>> {
     let mut hosts = vec![Host {
         platform: Platform::X86_64Linux,
@@ -30,25 +30,23 @@ pub fn hosts() -> Result<Vec<Host>> {
         host: crate::package::target_dir(&root()).join("release/quadleg-fmi-host"),
     }];
     for platform in [Platform::Aarch64Linux, Platform::X86_64Windows] {
-        let toolchain = Toolchain::get(platform)?;
-        let mut cmd = toolchain.cargo("build")?;
-        cmd.args(["--package", "quadleg-testkit", "--bin", "quadleg-fmi-host"]);
-        if platform == Platform::X86_64Windows {
-            // The lock-step plant process, for the FMU's shm mode on Windows.
-            cmd.args(["--package", "quadleg-plant", "--bin", "quadleg-plant"]);
-        }
-        run(&mut cmd)?;
         let exe = match platform {
             Platform::X86_64Windows => "quadleg-fmi-host.exe",
             _ => "quadleg-fmi-host",
         };
         let host = cross::release_dir(platform).join(exe);
+        if !host.is_file() {
+            return Err(format!(
+                "{} is missing: `cargo xtask fmu` builds it",
+                host.display()
+            ));
+        }
         if platform == Platform::X86_64Windows {
             wine_stand_in(&host)?;
         }
         hosts.push(Host {
             platform,
-            runner: toolchain.runner()?,
+            runner: cross::runner(platform)?,
             host,
         });
     }
@@ -80,24 +78,37 @@ pub fn wine_env() -> Vec<(&'static str, String)> {
 }
 
 /// Runs the FMU crates' own tests, hostile-host cases included, built for
-/// aarch64 and run under qemu-user. A case that runs in a child process starts
-/// the test binary again through the same runner (`QUADLEG_TEST_RUNNER`).
+/// aarch64 with the FMUs (one cargo call: nothing is built again) and run under
+/// qemu-user, each from its package's directory as `cargo test` does. A case that
+/// runs in a child process starts the test binary again through the same runner
+/// (`QUADLEG_TEST_RUNNER`).
 pub fn aarch64_tests() -> Result {
-    let toolchain = Toolchain::get(Platform::Aarch64Linux)?;
-    let runner = toolchain.runner()?.join(" ");
-    let mut cmd = toolchain.cargo("test")?;
-    // Not the doctests: they are the host's, and rustdoc would need the target.
-    cmd.args(["--package", "quadleg-fmu", "--package", "quadleg-plant-fmu"])
-        .args(["--lib", "--bins", "--tests"])
-        .env("CARGO_TARGET_AARCH64_UNKNOWN_LINUX_GNU_RUNNER", &runner)
-        .env("QUADLEG_TEST_RUNNER", &runner);
-    run(&mut cmd)
+    let runner = cross::runner(Platform::Aarch64Linux)?;
+    let tests: Vec<cross::Executable> = cross::build(Platform::Aarch64Linux)?
+        .into_iter()
+        .filter(|e| e.test && ["quadleg-fmu", "quadleg-plant-fmu"].contains(&e.package.as_str()))
+        .collect();
+    if tests.len() < 5 {
+        return Err(format!(
+            "expected the FMU crates' 5 test binaries and more for aarch64, found {}",
+            tests.len()
+        ));
+    }
+    for t in tests {
+        run(Command::new(&runner[0])
+            .args(&runner[1..])
+            .arg(&t.path)
+            .current_dir(&t.manifest_dir)
+            .env("QUADLEG_TEST_RUNNER", runner.join(" ")))?;
+    }
+    Ok(())
 }
 
-/// The robot computer's binaries for aarch64: `quadleg-plant` and `quadleg-run`,
-/// and with `bridge` also `quadleg-bridge` (zenoh: the longest build, so it is
-/// `cargo xtask cross`, not part of `test`). Returns their directory.
-pub fn robot_binaries(bridge: bool) -> Result<PathBuf> {
+/// `cargo xtask cross`: the robot computer's binaries for aarch64,
+/// `quadleg-plant`, `quadleg-run` and `quadleg-bridge` (zenoh: the longest build,
+/// so not part of `test`, which runs the plant and runner that the FMUs' aarch64
+/// build makes). Returns their directory.
+pub fn robot_binaries() -> Result<PathBuf> {
     let toolchain = Toolchain::get(Platform::Aarch64Linux)?;
     let mut cmd = toolchain.cargo("build")?;
     cmd.args([
@@ -109,18 +120,17 @@ pub fn robot_binaries(bridge: bool) -> Result<PathBuf> {
         "quadleg-run",
         "--bin",
         "quadleg-run",
+        "--package",
+        "quadleg-bridge",
+        "--bin",
+        "quadleg-bridge",
     ]);
-    if bridge {
-        cmd.args(["--package", "quadleg-bridge", "--bin", "quadleg-bridge"]);
-    }
     run(&mut cmd)?;
     let dir = cross::release_dir(Platform::Aarch64Linux);
-    if bridge {
-        for bin in ["quadleg-plant", "quadleg-run", "quadleg-bridge"] {
-            let path = dir.join(bin);
-            let size = fs::metadata(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-            eprintln!("xtask: built {} ({} bytes)", path.display(), size.len());
-        }
+    for bin in ["quadleg-plant", "quadleg-run", "quadleg-bridge"] {
+        let path = dir.join(bin);
+        let size = fs::metadata(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        eprintln!("xtask: built {} ({} bytes)", path.display(), size.len());
     }
     Ok(dir)
 }
