@@ -28,7 +28,8 @@ commands:
   fmu --host-only  the same with this machine's binary only, for quick local work
   cross   the robot computer's binaries for aarch64: quadleg-plant, quadleg-run
           and quadleg-bridge in target/cross/ (not part of `test`)
-  bench   every criterion benchmark, then fmpy's, the bridge's and the real-time benchmarks
+  bench   every criterion benchmark, then fmpy's, each platform's, the bridge's and the
+          real-time benchmarks
   generate  rewrite the generated contracts: docs/ipc.md's tables, python/quadleg_ipc.py,
           urdf/quadleg_leg.urdf, docs/figures/leg_nominal.png, modelDescription/
           and docs/parameters.md
@@ -233,7 +234,7 @@ fn fuzz(n: &str) -> Result {
 
 fn bench() -> Result {
     run(cargo().args(["bench", "--workspace"]))?;
-    let fmu = fmu(&[Platform::X86_64Linux])?;
+    let fmu = fmu(&Platform::ALL)?;
     processes(true)?;
     let python = venv()?;
     run(Command::new(&python)
@@ -244,6 +245,13 @@ fn bench() -> Result {
         .arg("tests/python/bench_system.py")
         .arg(&fmu)
         .current_dir(root()))?;
+    let hosts = platforms::hosts()?;
+    let robot = cross::release_dir(Platform::Aarch64Linux);
+    run(Command::new(&python)
+        .arg("tests/python/bench_platforms.py")
+        .current_dir(root())
+        .env("QUADLEG_FMU", &fmu)
+        .env("QUADLEG_PLATFORMS", platforms::describe(&hosts, &robot)))?;
     debian(&[("stress-ng", "stress-ng"), ("cyclictest", "rt-tests")])?;
     run(Command::new(&python)
         .arg("tests/python/bench_bridge.py")
