@@ -217,7 +217,9 @@ pub fn build(platform: Platform) -> Result<Vec<Executable>> {
     let mut cmd = toolchain.cargo("build")?;
     cmd.args(selection(platform))
         .arg("--message-format=json-render-diagnostics")
-        .stdout(std::process::Stdio::piped());
+        .stdout(std::process::Stdio::piped())
+        // Progress and compiler messages reach the terminal as they come.
+        .stderr(std::process::Stdio::inherit());
     let shown = format!("{cmd:?}").replace('"', "");
     eprintln!("xtask: $ {shown}");
     let out = cmd
