@@ -73,7 +73,8 @@ pub struct Cli {
     /// Test only: how late, µs.
     #[arg(long, hide = true, default_value_t = 0)]
     pub test_delay_us: u64,
-    /// Test only: feed the FMU a NaN measurement at this tick.
+    /// Test only: feed the FMU a NaN measurement at this tick (or the first one
+    /// after it that the runner sees, when it slept through this one).
     #[arg(long, hide = true)]
     pub test_nan_at: Option<u64>,
     /// Test only: hang for this many seconds while stopping (to test a second signal).

@@ -306,13 +306,19 @@ fn run_loop(
                 ));
             }
             let began = now_ns();
-            let tau = command_for(leg, vrs, &state, period, cli.test_nan_at == Some(state.k))
-                .map_err(|e| {
-                    format!(
-                        "leg `{}` at t = {} s: {e}; every leg was sent the safe command",
-                        leg.name, state.t
-                    )
-                })?;
+            let tau = command_for(
+                leg,
+                vrs,
+                &state,
+                period,
+                cli.test_nan_at.is_some_and(|k| state.k >= k),
+            )
+            .map_err(|e| {
+                format!(
+                    "leg `{}` at t = {} s: {e}; every leg was sent the safe command",
+                    leg.name, state.t
+                )
+            })?;
             compute += now_ns() - began;
             if cli.trace.is_some() {
                 leg.trace.push(TraceRow { state, tau });

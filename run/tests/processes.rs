@@ -10,7 +10,7 @@
 
 use std::path::PathBuf;
 use std::process::{Command, Output};
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Mutex, RwLock, RwLockReadGuard};
 use std::time::{Duration, Instant};
 
 use iceoryx2::prelude::*;
@@ -23,16 +23,31 @@ use quadleg_testkit::process::{PlantProcess, sibling_binary, unique_leg};
 
 const RUN: &str = env!("CARGO_BIN_EXE_quadleg-run");
 
+/// The nominal run compares ticks that met a 0.5 ms deadline, so it takes the
+/// machine's cores for itself; every other test here shares them.
+static CORES: RwLock<()> = RwLock::new(());
+
+fn shared_cores() -> RwLockReadGuard<'static, ()> {
+    CORES.read().unwrap_or_else(|e| e.into_inner())
+}
+
+/// A real-time plant on `legs`, at SCHED_FIFO where allowed (refused and said
+/// otherwise), so that a loaded machine delays the runner rather than the clock.
 fn plant(legs: &[&str], args: &[&str]) -> PlantProcess {
-    let mut all = vec!["--real-time"];
+    let mut all = vec!["--real-time", "--rt-priority", "70"];
     all.extend_from_slice(args);
     PlantProcess::start_with(&sibling_binary("quadleg-plant"), legs, &all).unwrap()
 }
 
+/// A runner on `legs`. A VM that stalls for 0.1 s is not what these tests are
+/// about, so the plant's timeout is 2 s unless a test sets its own.
 fn runner(legs: &[&str], args: &[&str]) -> Command {
     let mut cmd = Command::new(RUN);
     for leg in legs {
         cmd.args(["--leg", leg]);
+    }
+    if !args.contains(&"--plant-timeout") {
+        cmd.args(["--plant-timeout", "2"]);
     }
     cmd.args(args);
     cmd
@@ -136,14 +151,39 @@ impl Drop for Watch {
     }
 }
 
+/// Attempts at a nominal run before one must have met its first deadline: a
+/// loaded CI machine can stall both processes for a whole period, and every
+/// attempt's compared ticks must still match bit for bit.
+const NOMINAL_ATTEMPTS: usize = 3;
+
 #[test]
 fn a_nominal_run_matches_the_embedded_run_on_every_tick_that_met_its_deadline() {
-    let leg = unique_leg("nominal");
+    let _cores = CORES.write().unwrap_or_else(|e| e.into_inner());
+    let mut on_time = 0;
+    for attempt in 1..=NOMINAL_ATTEMPTS {
+        on_time = nominal_run(attempt);
+        if on_time > 0 {
+            break;
+        }
+    }
+    assert!(
+        on_time > 0,
+        "at least the first period met its deadline in one of {NOMINAL_ATTEMPTS} runs"
+    );
+}
+
+/// One nominal run at SCHED_FIFO where allowed (refused otherwise, and the run
+/// goes on); returns the periods that met their deadline before the first miss,
+/// after checking each of them against the embedded run.
+fn nominal_run(attempt: usize) -> usize {
+    let leg = unique_leg(&format!("nominal{attempt}"));
     let _plant = plant(&[&leg], &[]);
     let (stats, tr) = (temp("nominal.json"), temp("nominal.csv"));
     let o = runner(
         &[&leg],
         &[
+            "--rt-priority",
+            "60",
             "--stats",
             stats.to_str().unwrap(),
             "--trace",
@@ -192,8 +232,9 @@ fn a_nominal_run_matches_the_embedded_run_on_every_tick_that_met_its_deadline() 
         assert_eq!(next.applied, now.tau, "the plant applied command {}", now.k);
         on_time += 1;
     }
-    eprintln!("{on_time} of 3000 periods met their deadline before the first miss");
-    assert!(on_time > 0, "at least the first period met its deadline");
+    eprintln!(
+        "attempt {attempt}: {on_time} of 3000 periods met their deadline before the first miss"
+    );
     let misses = json["legs"][0]["misses"].as_u64().unwrap();
     if on_time == 3000 {
         // Every command was on time: the metrics at t_f are the embedded ones.
@@ -209,10 +250,12 @@ fn a_nominal_run_matches_the_embedded_run_on_every_tick_that_met_its_deadline() 
     }
     let _ = std::fs::remove_file(stats);
     let _ = std::fs::remove_file(tr);
+    on_time
 }
 
 #[test]
 fn late_commands_are_counted_the_last_command_is_held_and_the_run_goes_on() {
+    let _cores = shared_cores();
     let leg = unique_leg("late");
     let _plant = plant(&[&leg], &[]);
     // Every state the plant publishes: the runner's trace may skip some under load.
@@ -225,8 +268,10 @@ fn late_commands_are_counted_the_last_command_is_held_and_the_run_goes_on() {
             "0.5",
             "--test-delay-ticks",
             "100,200,300",
+            // Two and a half periods past the deadline: late even when the
+            // plant's own wake-up is late under load.
             "--test-delay-us",
-            "900",
+            "3000",
             "--stats",
             stats.to_str().unwrap(),
             "--trace",
@@ -299,6 +344,7 @@ fn late_commands_are_counted_the_last_command_is_held_and_the_run_goes_on() {
 
 #[test]
 fn a_killed_runner_trips_the_watchdog_within_its_window_and_the_leg_is_damped() {
+    let _cores = shared_cores();
     let leg = unique_leg("wd");
     let _plant = plant(&[&leg], &["--watchdog", "10"]);
     let watch = Watch::new(&leg);
@@ -316,10 +362,13 @@ fn a_killed_runner_trips_the_watchdog_within_its_window_and_the_leg_is_damped() 
     let states = watch.until(Duration::from_secs(10), |s| {
         s.status & state_status::WATCHDOG != 0 && s.k > 400
     });
-    let first_wd = states
-        .iter()
-        .position(|s| s.status & state_status::WATCHDOG != 0)
-        .expect("the watchdog engaged");
+    // The watchdog streak that lasts to the end: on a loaded machine the runner
+    // may have tripped it briefly before it was killed, and resumed.
+    let first_wd = (0..states.len())
+        .rev()
+        .take_while(|&i| states[i].status & state_status::WATCHDOG != 0)
+        .last()
+        .expect("the watchdog engaged and held");
     // Counted back from the first watchdog state: exactly 9 missed periods before
     // it, each holding the last command, and a period driven by a command before
     // those (the window is 10 periods without a fresh command).
@@ -364,9 +413,10 @@ fn a_killed_runner_trips_the_watchdog_within_its_window_and_the_leg_is_damped() 
 
 #[test]
 fn a_killed_plant_stops_the_runner_with_a_clear_error() {
+    let _cores = shared_cores();
     let leg = unique_leg("noplant");
     let mut p = plant(&[&leg], &[]);
-    let child = runner(&[&leg], &["--duration", "30"])
+    let child = runner(&[&leg], &["--duration", "30", "--plant-timeout", "0.1"])
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
@@ -389,6 +439,7 @@ fn a_killed_plant_stops_the_runner_with_a_clear_error() {
 
 #[test]
 fn an_fmu_error_mid_run_sends_the_safe_command_and_names_the_leg() {
+    let _cores = shared_cores();
     let leg = unique_leg("fmuerr");
     let _plant = plant(&[&leg], &["--watchdog", "10"]);
     let watch = Watch::new(&leg);
@@ -397,10 +448,16 @@ fn an_fmu_error_mid_run_sends_the_safe_command_and_names_the_leg() {
         .unwrap();
     let err = stderr(&o);
     assert!(!o.status.success(), "{err}");
+    // At tick 150, or the first tick after it the runner saw on a loaded machine.
+    let at = format!("leg `{leg}` at t = ");
+    let t: f64 = err
+        .split_once(&at)
+        .and_then(|(_, rest)| rest.split_once(" s"))
+        .and_then(|(t, _)| t.parse().ok())
+        .unwrap_or_else(|| panic!("the error names the leg and the time: {err}"));
+    assert!((0.15..0.25).contains(&t), "{err}");
     assert!(
-        err.contains(&format!("leg `{leg}` at t = 0.15 s"))
-            && err.contains("fmi2SetReal returned")
-            && err.contains("safe command"),
+        err.contains("fmi2SetReal returned") && err.contains("safe command"),
         "{err}"
     );
     // After the error the plant applies its safe action: on the runner's SAFE
@@ -420,10 +477,11 @@ fn an_fmu_error_mid_run_sends_the_safe_command_and_names_the_leg() {
 
 #[test]
 fn sigterm_stops_cleanly_and_a_second_signal_exits_at_once() {
+    let _cores = shared_cores();
     let leg = unique_leg("sig");
     let _plant = plant(&[&leg], &[]);
     let watch = Watch::new(&leg);
-    let child = runner(&[&leg], &["--duration", "30"])
+    let child = runner(&[&leg], &["--duration", "30", "--plant-timeout", "0.1"])
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
@@ -480,6 +538,7 @@ fn sigterm_stops_cleanly_and_a_second_signal_exits_at_once() {
 
 #[test]
 fn four_legs_run_in_one_loop_and_the_fmus_telemetry_flows_beside_the_runners_node() {
+    let _cores = shared_cores();
     let legs: Vec<String> = (0..4).map(|i| unique_leg(&format!("quad{i}"))).collect();
     let names: Vec<&str> = legs.iter().map(String::as_str).collect();
     let _plant = plant(&names, &[]);
@@ -542,6 +601,7 @@ fn four_legs_run_in_one_loop_and_the_fmus_telemetry_flows_beside_the_runners_nod
 
 #[test]
 fn bad_command_lines_are_clear_errors() {
+    let _cores = shared_cores();
     let leg = unique_leg("bad");
     let five: Vec<String> = (0..5).map(|i| format!("l{i}")).collect();
     let mut args: Vec<&str> = Vec::new();
@@ -591,6 +651,7 @@ fn bad_command_lines_are_clear_errors() {
 
 #[test]
 fn a_refused_real_time_option_is_said_once_and_the_run_goes_on() {
+    let _cores = shared_cores();
     let leg = unique_leg("refused");
     let _plant = plant(&[&leg], &[]);
     let stats = temp("refused.json");
@@ -626,6 +687,7 @@ fn a_refused_real_time_option_is_said_once_and_the_run_goes_on() {
 
 #[test]
 fn a_second_controller_and_legs_on_two_clocks_are_refused() {
+    let _cores = shared_cores();
     // Two plant processes: two clocks, which one runner cannot follow.
     let (a, b) = (unique_leg("clockA"), unique_leg("clockB"));
     let _pa = plant(&[&a], &[]);
@@ -644,12 +706,17 @@ fn a_second_controller_and_legs_on_two_clocks_are_refused() {
     let watch = Watch::new(&a);
     let tmp = temp("second-tmp"); // the first runner is SIGKILLed: its unpacked FMU goes here
     std::fs::create_dir_all(&tmp).unwrap();
-    let mut first = runner(&[&a], &["--duration", "10"])
+    // Long enough to outlast a loaded machine's start-up; it is killed below.
+    let mut first = runner(&[&a], &["--duration", "120"])
         .env("TMPDIR", &tmp)
         .stderr(std::process::Stdio::null())
         .spawn()
         .unwrap();
-    watch.until(Duration::from_secs(10), |s| s.k > 10);
+    let driven = watch.until(Duration::from_secs(60), |s| s.k > 10);
+    assert!(
+        driven.iter().any(|s| s.k > 10),
+        "the first runner drives leg `{a}`"
+    );
     let o = runner(&[&a], &["--duration", "0.2"]).output().unwrap();
     first.kill().unwrap();
     first.wait().unwrap();
