@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <!-- Generated from quadleg's Leg (plant/src/leg.rs) by plant/src/urdf.rs: do not edit;
-     `cargo xtask generate` rewrites it. Frames: MODEL.md section 1; see docs/visualize.md. -->
+     `cargo xtask generate` rewrites it. Frames: docs/model.md §1; see docs/visualize.md. -->
 <robot name="quadleg_leg">
   <material name="hip">
     <color rgba="0.839 0.153 0.157 1"/>

@@ -6,9 +6,6 @@
 //! It lives here, not in an FMU crate, because each FMU crate exports the FMI
 //! symbols of its own model: one FMU crate linking another would export both.
 
-use std::path::PathBuf;
-use std::process::ExitCode;
-
 use quadleg_fmi::{
     Access, Bound, Capabilities, Causality, DefaultExperiment, EnumType, Header, LogCategory,
     Number, Range, RealAttributes, Unit, Value, Variable,
@@ -192,34 +189,6 @@ pub fn header(name: &'static str, description: &'static str, enums: Vec<EnumType
             step_size: defaults.control_period,
         },
     }
-}
-
-/// The body of an FMU crate's file generator, `<tool> --out DIR`: writes each
-/// (relative path, text) under DIR for `cargo xtask fmu`.
-pub fn write_generated(
-    tool: &str,
-    files: impl IntoIterator<Item = (&'static str, String)>,
-) -> ExitCode {
-    let mut args = std::env::args().skip(1);
-    let out = match (args.next().as_deref(), args.next(), args.next()) {
-        (Some("--out"), Some(dir), None) => PathBuf::from(dir),
-        _ => {
-            eprintln!("usage: {tool} --out DIR");
-            return ExitCode::FAILURE;
-        }
-    };
-    for (name, text) in files {
-        let path = out.join(name);
-        let written = path
-            .parent()
-            .map_or(Ok(()), std::fs::create_dir_all)
-            .and_then(|()| std::fs::write(&path, text));
-        if let Err(e) = written {
-            eprintln!("{tool}: cannot write {}: {e}", path.display());
-            return ExitCode::FAILURE;
-        }
-    }
-    ExitCode::SUCCESS
 }
 
 /// The number of control periods in a communication step of `step` seconds, or

@@ -1,4 +1,4 @@
-//! quadleg's science, as MODEL.md fixes it: the three controllers, the reference
+//! quadleg's science, as docs/model.md fixes it: the three controllers, the reference
 //! path, the metrics, every parameter with its range, and [`ClosedLoop`], the one
 //! control tick, behind a [`port::PlantPort`]. No I/O: the study, the FMU and the
 //! real-time runner all build on it. The leg itself is `quadleg-plant`.

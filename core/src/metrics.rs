@@ -1,10 +1,10 @@
-//! The paper's evaluation criteria on the control grid (MODEL.md §6), accumulated online
+//! The paper's evaluation criteria on the control grid (docs/model.md §6), accumulated online
 //! so that the same code serves a finished study run and a live FMU.
 
 use quadleg_plant::Vec3;
 use serde::{Deserialize, Serialize};
 
-/// "Max |e_i| after the first 0.2 s" (MODEL.md §6).
+/// "Max |e_i| after the first 0.2 s" (docs/model.md §6).
 pub const SETTLE_TIME: f64 = 0.2;
 
 /// Running metrics: feed every sample with [`Metrics::observe`] and every held torque

@@ -1,5 +1,5 @@
 //! The reference foot path: paper eq. 28's trapezoidal time law driving a semi-ellipse
-//! (MODEL.md §3).
+//! (docs/model.md §3).
 
 use std::f64::consts::PI;
 
@@ -41,7 +41,7 @@ impl TimeLaw {
     ///
     /// At a breakpoint (0, t_a, t_f − t_a, t_f) each value is right-continuous: it
     /// is the value of the interval that begins there, the one a zero-order-hold
-    /// torque computed at that instant acts over (MODEL.md §3). So s̈(0) = a,
+    /// torque computed at that instant acts over (docs/model.md §3). So s̈(0) = a,
     /// s̈(t_a) = 0, s̈(t_f − t_a) = −a and s̈(t_f) = 0. s and ṡ are continuous, so
     /// only s̈ depends on the rule.
     pub fn eval(&self, t: f64) -> (f64, f64, f64) {

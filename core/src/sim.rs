@@ -1,4 +1,4 @@
-//! One closed loop of controller and embedded plant, tick by tick (MODEL.md §4–5).
+//! One closed loop of controller and embedded plant, tick by tick (docs/model.md §4–5).
 //!
 //! The study and the FMU's embedded mode both drive this type, so their numbers agree
 //! bit for bit.
@@ -86,7 +86,7 @@ pub fn check_path_reachable(config: &Config) -> Result<(), Error> {
     Ok(())
 }
 
-/// The initial joint state q(0) = IK(p_start + Δ) (MODEL.md §5).
+/// The initial joint state q(0) = IK(p_start + Δ) (docs/model.md §5).
 pub fn initial_joints(config: &Config) -> Result<Vec3, Error> {
     let p0 = config.path.start + config.initial_deviation;
     ik(&config.leg, &p0)

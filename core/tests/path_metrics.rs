@@ -35,7 +35,7 @@ fn time_law_matches_eq28() {
     }
 }
 
-/// MODEL.md §3: at each breakpoint the piecewise values are those of the interval
+/// docs/model.md §3: at each breakpoint the piecewise values are those of the interval
 /// that begins there.
 #[test]
 fn the_time_law_is_right_continuous_at_its_four_breakpoints() {

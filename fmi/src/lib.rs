@@ -17,6 +17,7 @@
 pub mod calls;
 pub mod fmi2;
 pub mod fmi3;
+pub mod generated;
 pub mod handles;
 pub mod info;
 pub mod instance;

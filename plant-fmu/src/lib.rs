@@ -43,7 +43,7 @@ pub struct LegPlant {
 
 impl LegPlant {
     /// The plant at rest in q(0) = IK(p_start + deviation), as the controller FMU
-    /// and the study place it (MODEL.md §5).
+    /// and the study place it (docs/model.md §5).
     fn build(&self) -> ModelResult<Plant> {
         let q0 = initial_joints(&self.config).map_err(|e| e.to_string())?;
         Plant::new(&self.config.leg, &self.config.plant, q0).map_err(|e| e.to_string().into())

@@ -1,6 +1,6 @@
 //! Swing-phase rigid-body dynamics M(q) q̈ + C(q, q̇) q̇ + G(q) = τ (paper eq. 2).
 //!
-//! Derived in closed form by Lagrange's method for the bodies of MODEL.md §1 (see
+//! Derived in closed form by Lagrange's method for the bodies of docs/model.md §1 (see
 //! `docs/dynamics.md`). M depends on θ2 and θ3 only, so ∂M/∂θ1 = 0 and the Coriolis
 //! terms follow from the two partials ∂M/∂θ2 and ∂M/∂θ3.
 

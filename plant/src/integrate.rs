@@ -1,4 +1,4 @@
-//! The plant: classical RK4 under a zero-order-hold torque (MODEL.md §2).
+//! The plant: classical RK4 under a zero-order-hold torque (docs/model.md §2).
 
 use serde::{Deserialize, Serialize};
 

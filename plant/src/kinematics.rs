@@ -1,4 +1,4 @@
-//! Forward and inverse kinematics, the Jacobian and J̇q̇ (MODEL.md §1, paper eqs. 1 and 14).
+//! Forward and inverse kinematics, the Jacobian and J̇q̇ (docs/model.md §1, paper eqs. 1 and 14).
 //!
 //! All functions are pure functions of `(leg, q, q̇)`.
 
@@ -109,7 +109,7 @@ pub fn jdot_qdot(leg: &Leg, q: &Vec3, qd: &Vec3) -> Vec3 {
 /// Points on the boundary itself (a straight knee) round to just past it.
 const REACH_TOLERANCE: f64 = 1e-9;
 
-/// Analytic inverse kinematics on the hanging, knee-positive branch (MODEL.md §1).
+/// Analytic inverse kinematics on the hanging, knee-positive branch (docs/model.md §1).
 ///
 /// The angles come straight from `atan2`/`acos`; use [`ik_near`] along a path.
 pub fn ik(leg: &Leg, p: &Vec3) -> Result<Vec3, Error> {

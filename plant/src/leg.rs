@@ -1,4 +1,4 @@
-//! The leg's parameters: MODEL.md §1, Table I, and gravity.
+//! The leg's parameters: docs/model.md §1, Table I, and gravity.
 
 use serde::{Deserialize, Serialize};
 
@@ -85,7 +85,7 @@ impl Default for Leg {
 }
 
 impl Leg {
-    /// The same leg with every mass and inertia scaled by `1 + u` (MODEL.md §2).
+    /// The same leg with every mass and inertia scaled by `1 + u` (docs/model.md §2).
     ///
     /// Lengths and COM distances stay: the uncertainty is in mass only.
     pub fn with_mass_uncertainty(&self, u: f64) -> Result<Self, Error> {
@@ -142,10 +142,10 @@ impl Leg {
     }
 }
 
-/// Where the study's foot path starts, p_start (MODEL.md §3), in m, in {0}.
+/// Where the study's foot path starts, p_start (docs/model.md §3), in m, in {0}.
 pub const NOMINAL_START: [f64; 3] = [-0.65, 0.12, -0.10];
 
-/// The study's nominal initial foot deviation Δ from p_start (MODEL.md §5), in m.
+/// The study's nominal initial foot deviation Δ from p_start (docs/model.md §5), in m.
 pub const NOMINAL_DEVIATION: [f64; 3] = [0.020, 0.004, -0.012];
 
 /// q(0) = IK(p_start + Δ) with the nominal values: where the study's runs start,

@@ -1,6 +1,6 @@
 //! The quadruped leg of Shojaei, Rahmanei & Sadati as plain data and pure functions.
 //!
-//! Everything here follows `MODEL.md` §1–2 exactly: [`leg`] holds the parameters,
+//! Everything here follows docs/model.md §1–2 exactly: [`leg`] holds the parameters,
 //! [`kinematics`] and [`dynamics`] are pure functions of `(leg, q, q̇)`, and
 //! [`integrate`] advances the leg under a held torque with classical RK4.
 //! Nothing allocates on the heap per step.

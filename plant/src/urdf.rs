@@ -1,4 +1,4 @@
-//! The leg as a URDF, written from the one [`Leg`] definition (MODEL.md §1).
+//! The leg as a URDF, written from the one [`Leg`] definition (docs/model.md §1).
 //!
 //! [`urdf`] builds the robot as typed structs and serialises them with quick-xml,
 //! so every attribute is escaped and every number is written by Rust's shortest
@@ -7,7 +7,7 @@
 //! (`plant/tests/urdf.rs`) fails when that copy is stale, and `cargo xtask
 //! generate` rewrites it.
 //!
-//! The frames are MODEL.md's, one URDF link per frame:
+//! The frames are the model's, one URDF link per frame:
 //! - `base_link` is {0}, the hip (x0 up, y0 lateral, z0 fore-aft);
 //! - `joint1` puts `link1` = {1} at the origin of {0}, turning about z;
 //! - `joint2` puts `link2` = {2} = {1} · Rot_x(+π/2) · Trans_z(−l1), that is at
@@ -37,7 +37,7 @@ pub const JOINTS: [&str; 3] = ["joint1", "joint2", "joint3"];
 /// The fixed joint from `link3` to `foot`.
 pub const FOOT_JOINT: &str = "foot_joint";
 
-/// A rod's inertia about its own axis, kg·m²: zero, as MODEL.md §1 says.
+/// A rod's inertia about its own axis, kg·m²: zero, as docs/model.md §1 says.
 ///
 /// The rods are the model's, not an approximation of them, so the URDF's mass
 /// matrix is the project's exactly. A simulator that demands strictly positive
@@ -377,7 +377,7 @@ pub fn urdf(leg: &Leg) -> String {
     format!(
         "<?xml version=\"1.0\"?>\n\
          <!-- Generated from quadleg's Leg (plant/src/leg.rs) by plant/src/urdf.rs: do not edit;\n     \
-         `cargo xtask generate` rewrites it. Frames: MODEL.md section 1; see docs/visualize.md. -->\n\
+         `cargo xtask generate` rewrites it. Frames: docs/model.md §1; see docs/visualize.md. -->\n\
          {body}\n"
     )
 }

@@ -1,4 +1,4 @@
-//! Properties every correct rigid-body model has (MODEL.md §1), checked on the closed form.
+//! Properties every correct rigid-body model has (docs/model.md §1), checked on the closed form.
 
 use std::f64::consts::FRAC_PI_2;
 
@@ -12,7 +12,7 @@ use quadleg_plant::integrate::rk4_step;
 use quadleg_plant::kinematics::fk;
 use quadleg_plant::{Leg, Mat3, State, Vec3};
 
-/// The bodies exactly as MODEL.md builds them, frame by frame, with no closed form.
+/// The bodies exactly as docs/model.md builds them, frame by frame, with no closed form.
 struct Bodies {
     frames: [Isometry3<f64>; 3],
     foot: Point3<f64>,

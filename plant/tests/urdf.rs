@@ -1,7 +1,7 @@
 //! `urdf/quadleg_leg.urdf` is generated from the one `Leg`: the committed copy must
 //! be what `urdf::urdf` writes for the nominal leg (`cargo xtask generate`, or
 //! `QUADLEG_REGENERATE=1` on this test, rewrites a stale copy). Read back, its
-//! joints and inertias are MODEL.md §1's. Pinocchio and `check_urdf` check it again
+//! joints and inertias are docs/model.md §1's. Pinocchio and `check_urdf` check it again
 //! from Python (`tests/python/test_urdf.py`).
 
 use std::f64::consts::PI;

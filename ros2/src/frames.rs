@@ -1,7 +1,7 @@
 //! The leg's links and joints as the URDF names them, and the link frames at q
 //! (the transforms a robot_state_publisher would put on `/tf`).
 //!
-//! The frames are MODEL.md §1's, which reproduce the project's forward
+//! The frames are docs/model.md §1's, which reproduce the project's forward
 //! kinematics exactly:
 //! - {1} = {0} · Rot_z(θ1);
 //! - {2} = {1} · Rot_x(+π/2) · Trans_z(−l1) · Rot_z(θ2);

@@ -1,4 +1,4 @@
-//! The study of MODEL.md §7 on [`quadleg_core`]: scenarios, the parallel runner,
+//! The study of docs/model.md §7 on [`quadleg_core`]: scenarios, the parallel runner,
 //! the claims, the report and the figures.
 
 pub use quadleg_core::{

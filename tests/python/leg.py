@@ -1,4 +1,4 @@
-"""An independent numpy model of the leg (MODEL.md §1) and its RK4 plant, for closing
+"""An independent numpy model of the leg (docs/model.md §1) and its RK4 plant, for closing
 the loop around the FMU in plant = external mode."""
 
 import numpy as np

@@ -97,7 +97,7 @@ def test_mass_matrix_is_the_projects_m(model, samples):
 
 def test_gravity_torques_are_the_projects_g(model, samples):
     qs, leg, terms = samples
-    # MODEL.md's gravity, as the plant holds it: along -x0, since x0 points up.
+    # the model's gravity, as the plant holds it: along -x0, since x0 points up.
     assert leg["gravity"] == [-9.81, 0.0, 0.0]
     model.gravity.linear = np.array(leg["gravity"])
     data = model.createData()

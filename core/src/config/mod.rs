@@ -1,4 +1,4 @@
-//! Every MODEL.md parameter as one serde struct, with MODEL.md's defaults.
+//! Every docs/model.md parameter as one serde struct, with the model's defaults.
 //!
 //! A scenario file overrides any subset of these fields; unknown keys are errors,
 //! and [`Config::validate`] rejects NaN, infinities and out-of-range values by name.
@@ -28,7 +28,7 @@ pub struct Config {
     /// A scenario's negative value is refused by its range, like any other.
     #[serde(with = "io_delay")]
     pub io_delay: u32,
-    /// Initial foot deviation Δ from the path's start, in m (MODEL.md §5).
+    /// Initial foot deviation Δ from the path's start, in m (docs/model.md §5).
     pub initial_deviation: Vec3,
     /// The nominal leg; the controllers' model and, scaled by the uncertainty, the plant.
     pub leg: Leg,
@@ -55,7 +55,7 @@ impl Default for Config {
     }
 }
 
-/// The trapezoidal time law (paper eq. 28) and the semi-ellipse (MODEL.md §3).
+/// The trapezoidal time law (paper eq. 28) and the semi-ellipse (docs/model.md §3).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PathConfig {

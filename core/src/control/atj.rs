@@ -1,4 +1,4 @@
-//! Adaptive transpose Jacobian (paper eqs. 16–25, read per axis; MODEL.md §4).
+//! Adaptive transpose Jacobian (paper eqs. 16–25, read per axis; docs/model.md §4).
 
 use quadleg_plant::kinematics::{fk, jacobian};
 use quadleg_plant::{Leg, Vec3};

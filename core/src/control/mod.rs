@@ -1,4 +1,4 @@
-//! The three trajectory-tracking controllers behind one interface (MODEL.md §4).
+//! The three trajectory-tracking controllers behind one interface (docs/model.md §4).
 //!
 //! A controller sees only what a real one would: the time and the measured joint
 //! state. It owns its copy of the path and, for SMC, the nominal model.

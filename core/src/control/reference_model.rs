@@ -34,7 +34,7 @@ pub fn discretise(omega_n: f64, zeta: f64, period: f64) -> (Matrix2<f64>, Vector
 }
 
 impl ReferenceModel {
-    /// At rest at `position`: the reference starts where the foot is (MODEL.md §4).
+    /// At rest at `position`: the reference starts where the foot is (docs/model.md §4).
     pub fn at_rest(omega_n: f64, zeta: f64, period: f64, position: Vec3) -> Self {
         let (phi, gamma) = discretise(omega_n, zeta, period);
         Self {

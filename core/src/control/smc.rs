@@ -1,4 +1,4 @@
-//! Sliding mode control in joint space (paper eqs. 3–11; MODEL.md §4).
+//! Sliding mode control in joint space (paper eqs. 3–11; docs/model.md §4).
 
 use quadleg_plant::dynamics::inverse_dynamics;
 use quadleg_plant::kinematics::{ik_near, jacobian, jdot_qdot};

@@ -1,7 +1,7 @@
 //! The leg controller seen as an FMI model: its variables, its step and its state.
 //!
-//! This is the only place that joins the generic [`crate::fmi2`] layer to the
-//! controllers. In embedded mode it drives the same [`ClosedLoop`] as the study, so
+//! This is the only place that joins the generic `quadleg-fmi` layers (FMI 2.0
+//! and 3.0) to the controllers. In embedded mode it drives the same [`ClosedLoop`] as the study, so
 //! the FMU reproduces the study's numbers bit for bit.
 
 pub mod docs;

@@ -19,7 +19,7 @@ fn main() -> ExitCode {
     let info = quadleg_plant_fmu::variables::info();
     let fmi3 = quadleg_fmi::fmi3::files(info);
     let dialect = quadleg_fmi::fmi2::dialect_files(info);
-    quadleg_core::fmu::write_generated(
+    quadleg_fmi::generated::write(
         "quadleg-plant-fmu-files",
         files.into_iter().chain(fmi3).chain(dialect),
     )

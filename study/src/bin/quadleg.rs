@@ -20,7 +20,7 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Run the paper's study (MODEL.md §7) and write summary.json, CSVs, figures and report.md.
+    /// Run the paper's study (docs/model.md §7) and write summary.json, CSVs, figures and report.md.
     Study {
         /// Output directory; an earlier study there is replaced.
         #[arg(long, default_value = "results")]

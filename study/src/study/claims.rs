@@ -1,4 +1,4 @@
-//! The paper's five claims as rules over measured numbers (MODEL.md §7).
+//! The paper's five claims as rules over measured numbers (docs/model.md §7).
 //!
 //! Each rule reads a [`StudyResults`] and returns its verdict with the numbers it used.
 //! Nothing here knows the expected outcome; the tests feed each rule inputs that make

@@ -1,4 +1,4 @@
-//! The paper's study (MODEL.md §7): scenarios, the parallel runner, the claims, and
+//! The paper's study (docs/model.md §7): scenarios, the parallel runner, the claims, and
 //! the report with its tables, CSV series and figures.
 
 pub mod claims;

@@ -422,7 +422,7 @@ pub fn report(study: &Study) -> String {
     let mut md = String::new();
     let _ = writeln!(
         md,
-        "# quadleg study report\n\nA reproduction of Shojaei, Rahmanei & Sadati's comparison of SMC, TJ and ATJ on a 3-DOF quadruped leg, with every equation and default fixed by `MODEL.md`. {} runs of {} s at T = {} ms. Every number below was measured in this run; each verdict is computed from those numbers by the rule shown.\n",
+        "# quadleg study report\n\nA reproduction of Shojaei, Rahmanei & Sadati's comparison of SMC, TJ and ATJ on a 3-DOF quadruped leg, with every equation and default fixed by `docs/model.md`. {} runs of {} s at T = {} ms. Every number below was measured in this run; each verdict is computed from those numbers by the rule shown.\n",
         r.runs.len(),
         study.scenario.model.path.duration,
         study.scenario.model.control_period * 1e3

@@ -12,7 +12,7 @@ use crate::control::ControllerKind;
 /// The default scenario file, shipped in the repository and compiled in.
 pub const PAPER_SCENARIO: &str = include_str!("../../../scenarios/paper.toml");
 
-/// Which runs make up a study (MODEL.md §7), and the model they share. Every
+/// Which runs make up a study (docs/model.md §7), and the model they share. Every
 /// omitted key keeps the paper's value ([`Scenario::default`]); unknown keys are
 /// errors.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -26,13 +26,13 @@ pub struct Scenario {
     pub deviation_sweep_mm: Vec<[f64; 3]>,
     /// The mass-uncertainty sweep, as fractions, run at the nominal deviation.
     pub mass_sweep: Vec<f64>,
-    /// Overrides of any model parameter; omitted fields keep MODEL.md's defaults.
+    /// Overrides of any model parameter; omitted fields keep the model's defaults.
     /// `initial_deviation` and `plant.mass_uncertainty` are set by the sweeps.
     pub model: Config,
 }
 
 impl Default for Scenario {
-    /// The paper's study, MODEL.md §7; `scenarios/paper.toml` says the same, and a
+    /// The paper's study, docs/model.md §7; `scenarios/paper.toml` says the same, and a
     /// test keeps the two equal.
     fn default() -> Self {
         let step = [5.0, 1.0, -3.0];
