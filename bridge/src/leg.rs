@@ -9,7 +9,7 @@ use iceoryx2::prelude::*;
 use iceoryx2::service::port_factory::publish_subscribe::PortFactory as PubSubFactory;
 use quadleg_plant::ipc::Telemetry;
 use quadleg_plant::ipc::names::{LegName, Services};
-use quadleg_plant::ipc::telemetry::{SUBSCRIBER_BUFFER, open_service};
+use quadleg_plant::ipc::telemetry::{open_service, shortfall, subscriber_buffer};
 use zenoh::bytes::Encoding;
 use zenoh::liveliness::LivelinessToken;
 use zenoh::pubsub::Publisher;
@@ -66,9 +66,12 @@ fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
 impl BridgedLeg {
     pub fn new(node: &Node<S>, session: &Session, leg: LegName) -> Result<Self, String> {
         let service = open_service(node, &leg)?;
+        if let Some(note) = shortfall(&leg, &service) {
+            eprintln!("quadleg-bridge: {note}");
+        }
         let subscriber = service
             .subscriber_builder()
-            .buffer_size(SUBSCRIBER_BUFFER)
+            .buffer_size(subscriber_buffer(&service))
             .create()
             .map_err(|e| format!("cannot subscribe to the telemetry of leg `{leg}`: {e:?}"))?;
         let keys = Services::of(&leg).zenoh_keys(&leg);

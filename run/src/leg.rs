@@ -86,6 +86,9 @@ impl<'a> Leg<'a> {
     pub fn new(node: &Node<S>, name: LegName, slave: Slave<'a>, vrs: &Vrs) -> Result<Self, String> {
         let controller = slave.get_integer(vrs.controller)? as u32;
         let telemetry = TelemetryPublisher::new(&name)?;
+        if let Some(note) = telemetry.note() {
+            eprintln!("quadleg-run: {note}");
+        }
         let services = RealTimeServices::open(node, &name)?;
         let names = &services.names;
         let err = |what: &str, service: &str, e: &dyn core::fmt::Debug| {

@@ -243,12 +243,15 @@ impl Instance {
 
     /// fmi2ExitInitializationMode.
     pub fn start(self) -> Result<Self, String> {
-        ok(
-            // SAFETY: a live instance and arrays of the stated length.
-            unsafe { fmi2ExitInitializationMode(self.c) },
-            "fmi2ExitInitializationMode",
-        )?;
-        Ok(self)
+        self.start_status().map(|(this, _)| this)
+    }
+
+    /// fmi2ExitInitializationMode, with its status (OK or Warning).
+    pub fn start_status(self) -> Result<(Self, Status), String> {
+        // SAFETY: a live instance.
+        let status = unsafe { fmi2ExitInitializationMode(self.c) };
+        ok(status, "fmi2ExitInitializationMode")?;
+        Ok((self, status))
     }
 
     #[inline]

@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 import zenoh
 
-from conftest import BRIDGE, CODES, ROOT, unique_leg, zenoh_client
+from conftest import BRIDGE, CODES, PLANT_MODES, ROOT, unique_leg, zenoh_client
 
 T = 1e-3
 from quadleg_ipc import TELEMETRY_FORMAT as RECORD  # generated from the Rust struct
@@ -94,6 +94,40 @@ def test_every_tick_arrives_at_1khz_with_the_fmus_values(slave, plant, bridge):
     for k, (r, row) in enumerate(zip(got.records, rows)):
         assert r[0] == 1 and r[3] == k + 1
         assert watched(r) == row, f"sample {k}"
+
+
+def test_a_service_made_with_the_earlier_settings_is_opened_as_it_is(slave, bridge):
+    """A peer written from the earlier docs/ipc.md made the telemetry service with
+    buffer and history 256: the FMU and the bridge open it as it is, the bridge
+    says what it lacks, and nothing is lost."""
+    import iceoryx2 as iox2
+
+    from quadleg_ipc import TELEMETRY_SETTINGS, Telemetry, services
+
+    leg = unique_leg("earlier")
+    node = iox2.NodeBuilder.new().create(iox2.ServiceType.Ipc)
+    earlier = dict(TELEMETRY_SETTINGS, subscriber_max_buffer_size=256, history_size=256)
+    b = node.service_builder(iox2.ServiceName.new(services(leg)["telemetry"])).publish_subscribe(Telemetry)
+    b = b.enable_safe_overflow(True)
+    for setting, value in earlier.items():
+        b = getattr(b, setting)(value)
+    service = b.create()  # kept open for the whole test
+    br = bridge()
+    with zenoh_client(br.port) as session:
+        got = Collector(session, f"quadleg/{leg}/telemetry")
+        s = shm_fmu(slave, leg, plant_mode=PLANT_MODES["embedded"], telemetry=True)
+        wait_alive(session, leg)
+        rows = paced(s, 0.0, 1.0)
+        time.sleep(0.3)
+    seqs = [r[2] for r in got.records]
+    assert seqs == list(range(1000)), f"{len(seqs)} samples"
+    assert [watched(r) for r in got.records] == rows
+    br.stop()
+    err = br.proc.stderr.read()
+    assert (
+        f"the telemetry service of leg `{leg}` was made by a peer with a history of 256 (this build makes 2048), "
+        "subscriber buffers of 256 (this build makes 2048)" in err
+    ), err
 
 
 def test_status_queryable_answers_with_the_latest_sample(slave, plant, bridge):

@@ -6,10 +6,13 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use iceoryx2::prelude::*;
+use quadleg_fmi::fmi2::ffi::Status;
 use quadleg_plant::ipc::Telemetry;
-use quadleg_plant::ipc::names::LegName;
-use quadleg_plant::ipc::node::{Role, node};
-use quadleg_plant::ipc::telemetry::open_service;
+use quadleg_plant::ipc::names::{LegName, Services};
+use quadleg_plant::ipc::node::{Role, node, service_name};
+use quadleg_plant::ipc::telemetry::{
+    SUBSCRIBER_BUFFER, open_service, shortfall, subscriber_buffer,
+};
 use quadleg_testkit::host::{Instance, vr};
 use quadleg_testkit::process::{PlantProcess, sibling_binary};
 
@@ -181,4 +184,61 @@ fn a_reader_that_joins_late_gets_the_samples_it_missed() {
         seqs.push(s.seq);
     }
     assert_eq!(seqs, (0..=100).collect::<Vec<u64>>());
+}
+
+#[test]
+fn a_service_made_with_the_earlier_settings_is_opened_and_the_shortfall_noted() {
+    let node = node::<ipc::Service>("earlier-peer", Role::Guest).unwrap();
+    // One this build made has everything.
+    let ours = unique_leg("ours");
+    let made = open_service(&node, &ours).unwrap();
+    assert_eq!(shortfall(&ours, &made), None);
+    assert_eq!(subscriber_buffer(&made), SUBSCRIBER_BUFFER);
+
+    // A peer written from the earlier docs/ipc.md: buffer and history 256.
+    let leg = unique_leg("earlier");
+    let earlier = node
+        .service_builder(&service_name(&Services::of(&leg).telemetry).unwrap())
+        .publish_subscribe::<Telemetry>()
+        .enable_safe_overflow(true)
+        .subscriber_max_buffer_size(256)
+        .history_size(256)
+        .max_subscribers(8)
+        .max_publishers(4)
+        .max_nodes(16)
+        .create()
+        .unwrap();
+    let sub = earlier
+        .subscriber_builder()
+        .buffer_size(256)
+        .create()
+        .unwrap();
+    let opened = open_service(&node, &leg).unwrap();
+    let note = shortfall(&leg, &opened).expect("the shortfall is said");
+    assert!(
+        note.contains("a history of 256 (this build makes 2048)")
+            && note.contains("subscriber buffers of 256 (this build makes 2048)")
+            && !note.contains("room for"),
+        "{note}"
+    );
+    assert_eq!(
+        subscriber_buffer(&opened),
+        256,
+        "a bridge asks what it can get"
+    );
+
+    // The FMU opens it, says so with a warning, and every tick's sample arrives.
+    let fmu = Instance::new("earlier").unwrap();
+    fmu.set_boolean("telemetry", true).unwrap();
+    fmu.set_string("leg", leg.as_str()).unwrap();
+    let (fmu, status) = fmu.start_status().unwrap();
+    assert_eq!(status, Status::Warning, "the smaller history is noted");
+    let mut seqs = Vec::new();
+    for k in 0..600 {
+        fmu.do_step(f64::from(k) * 1e-3, 1e-3).unwrap();
+        while let Some(s) = sub.receive().unwrap() {
+            seqs.push(s.seq);
+        }
+    }
+    assert_eq!(seqs, (0..600).collect::<Vec<u64>>());
 }

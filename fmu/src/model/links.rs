@@ -147,14 +147,18 @@ impl Links {
         Ok(())
     }
 
-    pub fn open_telemetry(&mut self, shm: &ShmSettings) -> Result<(), String> {
-        if self.telemetry.is_none() {
-            let leg = LegName::new(&shm.leg)?;
-            let publisher: Arc<Mutex<dyn TelemetrySink>> =
-                Arc::new(Mutex::new(TelemetryPublisher::new(&leg)?));
-            self.telemetry = Some(publisher);
+    /// Opens the telemetry publisher once; returns what the service lacks if a
+    /// peer made it with smaller settings, for the log.
+    pub fn open_telemetry(&mut self, shm: &ShmSettings) -> Result<Option<String>, String> {
+        if self.telemetry.is_some() {
+            return Ok(None);
         }
-        Ok(())
+        let leg = LegName::new(&shm.leg)?;
+        let publisher = TelemetryPublisher::new(&leg)?;
+        let note = publisher.note().map(str::to_owned);
+        let publisher: Arc<Mutex<dyn TelemetrySink>> = Arc::new(Mutex::new(publisher));
+        self.telemetry = Some(publisher);
+        Ok(note)
     }
 
     /// Publishes the outputs after a tick. Telemetry never stops the control loop:

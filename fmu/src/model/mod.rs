@@ -245,7 +245,7 @@ impl Model for LegController {
         Ok(())
     }
 
-    fn exit_initialization(&mut self, _log: &mut Log) -> ModelResult {
+    fn exit_initialization(&mut self, log: &mut Log) -> ModelResult {
         self.view = None;
         self.run = Some(match self.provisional.take() {
             Some(run) => run,
@@ -254,7 +254,9 @@ impl Model for LegController {
         self.resync = true;
         self.sync_plant()?;
         if self.shm.telemetry || self.plant == PlantMode::Shm {
-            self.links.open_telemetry(&self.shm)?;
+            if let Some(note) = self.links.open_telemetry(&self.shm)? {
+                log.warn(note);
+            }
         }
         Ok(())
     }

@@ -20,15 +20,28 @@ pub const MAX_SUBSCRIBERS: usize = 8;
 pub const MAX_PUBLISHERS: usize = 4;
 pub const MAX_NODES: usize = 16;
 
-/// Opens the telemetry service of `leg` (creating it if needed) for subscribers.
+/// Opens the telemetry service of `leg`, creating it with this build's settings
+/// if it does not exist.
+///
+/// An opener asks only for what it needs: a service that a peer made with
+/// smaller buffers, a shorter history or fewer ports (an earlier `docs/ipc.md`
+/// said 256) is opened as it is, and [`shortfall`] says what it lacks, for the
+/// caller's log. The payload's type name (its `.vN`) must match.
 pub fn open_service<T: Service>(
     node: &Node<T>,
     leg: &LegName,
 ) -> Result<iceoryx2::service::port_factory::publish_subscribe::PortFactory<T, Telemetry, ()>, String>
 {
+    use iceoryx2::service::builder::publish_subscribe::{
+        PublishSubscribeOpenError as Open, PublishSubscribeOpenOrCreateError as OpenOrCreate,
+    };
     let name = Services::of(leg).telemetry;
-    node.service_builder(&service_name(&name)?)
-        .publish_subscribe::<Telemetry>()
+    let service = service_name(&name)?;
+    let builder = || {
+        node.service_builder(&service)
+            .publish_subscribe::<Telemetry>()
+    };
+    let made = builder()
         .enable_safe_overflow(true)
         .subscriber_max_buffer_size(SUBSCRIBER_BUFFER)
         // A reader that joins late (the bridge, woken by the announcement) first
@@ -37,8 +50,64 @@ pub fn open_service<T: Service>(
         .max_subscribers(MAX_SUBSCRIBERS)
         .max_publishers(MAX_PUBLISHERS)
         .max_nodes(MAX_NODES)
-        .open_or_create()
-        .map_err(|e| format!("cannot open {name}: {e:?}"))
+        .open_or_create();
+    match made {
+        Err(OpenOrCreate::PublishSubscribeOpenError(
+            Open::DoesNotSupportRequestedMinBufferSize
+            | Open::DoesNotSupportRequestedMinHistorySize
+            | Open::DoesNotSupportRequestedAmountOfPublishers
+            | Open::DoesNotSupportRequestedAmountOfSubscribers
+            | Open::DoesNotSupportRequestedAmountOfNodes,
+        )) => builder()
+            .enable_safe_overflow(true)
+            .open()
+            .map_err(|e| format!("cannot open {name}: {e:?}")),
+        made => made.map_err(|e| format!("cannot open {name}: {e:?}")),
+    }
+}
+
+/// What an existing telemetry service lacks against this build's settings, as a
+/// sentence for the log; `None` when it has them all. Such a service still works:
+/// a reader that joins late gets a shorter history, one that stalls overflows
+/// sooner.
+pub fn shortfall<T: Service>(
+    leg: &LegName,
+    service: &iceoryx2::service::port_factory::publish_subscribe::PortFactory<T, Telemetry, ()>,
+) -> Option<String> {
+    let c = service.static_config();
+    let short: Vec<String> = [
+        ("a history of", c.history_size(), SUBSCRIBER_BUFFER),
+        (
+            "subscriber buffers of",
+            c.subscriber_max_buffer_size(),
+            SUBSCRIBER_BUFFER,
+        ),
+        (
+            "room for subscribers:",
+            c.max_subscribers(),
+            MAX_SUBSCRIBERS,
+        ),
+        ("room for publishers:", c.max_publishers(), MAX_PUBLISHERS),
+        ("room for nodes:", c.max_nodes(), MAX_NODES),
+    ]
+    .into_iter()
+    .filter(|(_, has, wants)| has < wants)
+    .map(|(what, has, wants)| format!("{what} {has} (this build makes {wants})"))
+    .collect();
+    (!short.is_empty()).then(|| {
+        format!(
+            "the telemetry service of leg `{leg}` was made by a peer with {}; telemetry flows, and a reader that joins late or stalls keeps fewer samples",
+            short.join(", ")
+        )
+    })
+}
+
+/// The subscriber buffer to ask of `service`: this build's, or the service's
+/// largest when a peer made it smaller.
+pub fn subscriber_buffer<T: Service>(
+    service: &iceoryx2::service::port_factory::publish_subscribe::PortFactory<T, Telemetry, ()>,
+) -> usize {
+    SUBSCRIBER_BUFFER.min(service.static_config().subscriber_max_buffer_size())
 }
 
 /// The [`TELEMETRY_WAKE`] event ids.
@@ -71,6 +140,8 @@ pub const WAKE_PORTS: usize = 128;
 
 pub struct TelemetryPublisher {
     publisher: Publisher<S, Telemetry, ()>,
+    /// What the service lacks, if a peer made it smaller ([`shortfall`]).
+    note: Option<String>,
     seq: u64,
     /// Wakes readers; none if the event could not be opened (readers then poll).
     wake: Option<(Notifier<S>, Instant)>,
@@ -82,6 +153,7 @@ impl TelemetryPublisher {
     pub fn new(leg: &LegName) -> Result<Self, String> {
         let node = node::<S>(&format!("quadleg-telemetry-{leg}"), Role::Guest)?;
         let service = open_service(&node, leg)?;
+        let note = shortfall(leg, &service);
         let publisher = service
             .publisher_builder()
             .backpressure_strategy(BackpressureStrategy::DiscardData)
@@ -100,11 +172,18 @@ impl TelemetryPublisher {
             .unwrap_or_else(Instant::now);
         Ok(Self {
             publisher,
+            note,
             seq: 0,
             wake: wake.map(|n| (n, long_ago)),
             _service: service,
             _node: node,
         })
+    }
+
+    /// What the service lacks, if a peer made it with smaller settings: for the
+    /// owner's log.
+    pub fn note(&self) -> Option<&str> {
+        self.note.as_deref()
     }
 
     /// Publishes `sample` with the next sequence number. Never blocks; a failed send
