@@ -9,7 +9,7 @@ use std::time::Duration;
 
 use quadleg_ros2::{Options, Recorder};
 
-use crate::tap::{Item, Outcome, Tap, drain, now_ns};
+use crate::tap::{Item, Outcome, Tap, drain, unix_time_ns};
 
 /// Samples the recording may fall behind by before it loses any: 32 s of one
 /// leg at 1 kHz, 8.4 MB.
@@ -28,7 +28,7 @@ pub fn start(path: &Path, prefix_frames: bool) -> Result<Tap, String> {
     let options = Options {
         library: concat!("quadleg-bridge ", env!("CARGO_PKG_VERSION")),
         robot_description: Some(quadleg_ros2::URDF),
-        start_ns: now_ns(),
+        start_ns: unix_time_ns(),
         prefix_frames,
         ..Options::default()
     };

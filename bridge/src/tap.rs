@@ -119,7 +119,7 @@ impl Taps {
         let item = Item {
             leg: Arc::clone(leg),
             sample: leg_sample(t),
-            time_ns: now_ns(),
+            time_ns: unix_time_ns(),
         };
         for tap in &mut self.0 {
             tap.offer(item.clone());
@@ -147,7 +147,7 @@ impl Taps {
 }
 
 /// CLOCK_REALTIME, ns since the Unix epoch.
-pub fn now_ns() -> u64 {
+pub fn unix_time_ns() -> u64 {
     SystemTime::now()
         .duration_since(UNIX_EPOCH)
         .map_or(0, |d| d.as_nanos() as u64)

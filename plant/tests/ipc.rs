@@ -10,13 +10,13 @@ use quadleg_plant::ipc::client::{PlantLink, WaitPolicy};
 use quadleg_plant::ipc::names::{LegName, Services};
 use quadleg_plant::ipc::node::{Role, config};
 use quadleg_plant::ipc::server::{LegState, params_of};
-use quadleg_plant::ipc::{PROTOCOL_VERSION, PlantRequest, kind, status};
+use quadleg_plant::ipc::{LOCKSTEP_VERSION, PlantRequest, kind, status};
 use quadleg_plant::{Leg, Plant, PlantConfig, Vec3};
 use quadleg_testkit::process::{PlantProcess, unique_leg};
 
 fn request(kind: u32) -> PlantRequest {
     PlantRequest {
-        version: PROTOCOL_VERSION,
+        version: LOCKSTEP_VERSION,
         kind,
         seq: 7,
         ..PlantRequest::default()
@@ -53,7 +53,7 @@ fn requests_are_checked_and_answered_with_their_sequence_number() {
     });
     assert_eq!(
         (r.status, r.seq, r.version),
-        (status::BAD_VERSION, 7, PROTOCOL_VERSION)
+        (status::BAD_VERSION, 7, LOCKSTEP_VERSION)
     );
     assert_eq!(state.handle(&request(kind::STEP)).status, status::NOT_READY);
     assert_eq!(

@@ -8,7 +8,7 @@ use quadleg_fmi::fmi2::ffi::ValueReference;
 use quadleg_plant::ipc::Telemetry;
 use quadleg_plant::ipc::names::LegName;
 use quadleg_plant::ipc::realtime::RealTimeServices;
-use quadleg_plant::ipc::rt::now_ns;
+use quadleg_plant::ipc::scheduling::monotonic_ns;
 use quadleg_plant::ipc::telemetry::{OUTPUT_VALUES, TelemetryPublisher, fmu_outputs};
 use quadleg_plant::ipc::{JointCommand, JointState, REALTIME_VERSION, command_flags};
 
@@ -63,7 +63,7 @@ pub struct TraceRow {
     pub tau: [f64; 3],
 }
 
-pub struct Leg<'a> {
+pub struct ControlledLeg<'a> {
     pub name: LegName,
     pub slave: Slave<'a>,
     states: Subscriber<S, JointState, ()>,
@@ -82,7 +82,7 @@ pub struct Leg<'a> {
     pub telemetry_failures: u64,
 }
 
-impl<'a> Leg<'a> {
+impl<'a> ControlledLeg<'a> {
     pub fn new(node: &Node<S>, name: LegName, slave: Slave<'a>, vrs: &Vrs) -> Result<Self, String> {
         let controller = slave.get_integer(vrs.controller)? as u32;
         let telemetry = TelemetryPublisher::new(&name)?;
@@ -163,7 +163,7 @@ impl<'a> Leg<'a> {
             .commands
             .loan_uninit()
             .map_err(|e| format!("leg `{}`: cannot loan a command: {e:?}", self.name))?;
-        let sent_ns = now_ns();
+        let sent_ns = monotonic_ns();
         let sample = sample.write_payload(JointCommand {
             version: REALTIME_VERSION,
             flags,

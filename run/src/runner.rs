@@ -16,12 +16,12 @@ use quadleg_core::port::PlantMode;
 use quadleg_fmi::Enumeration;
 use quadleg_plant::ipc::names::LegName;
 use quadleg_plant::ipc::node::{self, Role};
-use quadleg_plant::ipc::rt::{self, now_ns, sleep_until, spin_until};
+use quadleg_plant::ipc::scheduling::{self, monotonic_ns, sleep_until, spin_until};
 use quadleg_plant::ipc::{JointState, state_status};
 use serde_json::json;
 
 use crate::fmu::{Fmu, Slave};
-use crate::leg::{Leg, TraceRow, Vrs};
+use crate::leg::{ControlledLeg, TraceRow, Vrs};
 use crate::stats::{LegResult, Stats};
 use crate::{Cli, Wake, start};
 
@@ -74,7 +74,7 @@ pub fn run(cli: &Cli, stop: &AtomicBool) -> Result<(), String> {
             )
             .map_err(|e| format!("leg `{name}`: {e}"))?;
         (period_fmu, t_f) = (v[0], v[1]);
-        legs.push(Leg::new(&node, name, slave, &vrs)?);
+        legs.push(ControlledLeg::new(&node, name, slave, &vrs)?);
     }
     let mut stats = Stats {
         setup: realtime_setup(cli),
@@ -152,7 +152,7 @@ fn instantiate<'a>(
 /// SCHED_FIFO, affinity and locked memory: each refusal is said once, and the
 /// run goes on without it.
 fn realtime_setup(cli: &Cli) -> serde_json::Value {
-    let os = rt::request("quadleg-run", cli.rt_priority, cli.cpu);
+    let os = scheduling::request("quadleg-run", cli.rt_priority, cli.cpu);
     json!({
         "wake": format!("{:?}", cli.wake).to_lowercase(),
         "spin_us": cli.spin_us,
@@ -163,18 +163,18 @@ fn realtime_setup(cli: &Cli) -> serde_json::Value {
 
 /// Waits for every leg's first state and checks the plant's period.
 fn first_states(
-    legs: &mut [Leg],
+    legs: &mut [ControlledLeg],
     period_fmu: f64,
     stop: &AtomicBool,
 ) -> Result<JointState, String> {
-    let until = now_ns() + STARTUP.as_nanos() as u64;
+    let until = monotonic_ns() + STARTUP.as_nanos() as u64;
     for leg in legs.iter_mut() {
         while leg.latest.is_none() {
             if stop.load(Ordering::Relaxed) {
                 return Err("stopped by a signal before the plant was found".into());
             }
             leg.receive(0)?;
-            if now_ns() > until {
+            if monotonic_ns() > until {
                 return Err(format!(
                     "no real-time plant serves leg `{}` (waited {} s): start `quadleg-plant --real-time --leg {}`",
                     leg.name,
@@ -217,7 +217,7 @@ fn first_states(
 fn run_loop(
     cli: &Cli,
     stop: &AtomicBool,
-    legs: &mut [Leg],
+    legs: &mut [ControlledLeg],
     vrs: &Vrs,
     period: f64,
     t_f: f64,
@@ -248,7 +248,7 @@ fn run_loop(
         }
     }
     let mut next_start = clock.period_start_ns + period_ns;
-    let mut last_fresh = vec![now_ns(); legs.len()];
+    let mut last_fresh = vec![monotonic_ns(); legs.len()];
     let mut done = vec![false; legs.len()];
     while !stop.load(Ordering::Relaxed) && !done.iter().all(|d| *d) {
         // Wake for the period that starts at next_start.
@@ -256,14 +256,14 @@ fn run_loop(
         let woke = match cli.wake {
             Wake::Deadline => {
                 sleep_until(deadline);
-                let woke = now_ns();
+                let woke = monotonic_ns();
                 stats.wake.record(woke.saturating_sub(deadline));
                 woke
             }
             Wake::Event => {
-                let wait = (next_start + deadline_ns).saturating_sub(now_ns());
+                let wait = (next_start + deadline_ns).saturating_sub(monotonic_ns());
                 let _ = legs[0].wake.timed_wait(|_| {}, Duration::from_nanos(wait));
-                now_ns()
+                monotonic_ns()
             }
         };
         let give_up = next_start + deadline_ns;
@@ -280,7 +280,7 @@ fn run_loop(
                 if let Some(s) = leg.receive(next_start - 1)? {
                     break Some(s);
                 }
-                let now = now_ns();
+                let now = monotonic_ns();
                 if now > give_up {
                     break None;
                 }
@@ -291,7 +291,7 @@ fn run_loop(
                 }
             };
             let Some(state) = state else { continue };
-            last_fresh[i] = now_ns();
+            last_fresh[i] = monotonic_ns();
             if cli.wake == Wake::Event && i == 0 {
                 stats.wake.record(woke.saturating_sub(state.stamp_ns));
             }
@@ -305,7 +305,7 @@ fn run_loop(
                     leg.name, state.t
                 ));
             }
-            let began = now_ns();
+            let began = monotonic_ns();
             let tau = command_for(
                 leg,
                 vrs,
@@ -319,7 +319,7 @@ fn run_loop(
                     leg.name, state.t
                 )
             })?;
-            compute += now_ns() - began;
+            compute += monotonic_ns() - began;
             if cli.trace.is_some() {
                 leg.trace.push(TraceRow { state, tau });
             }
@@ -332,7 +332,7 @@ fn run_loop(
                 continue;
             }
             if cli.test_delay_ticks.contains(&state.k) {
-                sleep_until(now_ns() + cli.test_delay_us.saturating_mul(1000));
+                sleep_until(monotonic_ns() + cli.test_delay_us.saturating_mul(1000));
             }
             let sent = leg.send(&state, tau, 0)?;
             stats.command.record(sent.saturating_sub(state.stamp_ns));
@@ -354,7 +354,7 @@ fn run_loop(
             next_start += period_ns;
         }
         // Every leg's plant must keep sending, not just one of them.
-        let now = now_ns();
+        let now = monotonic_ns();
         if let Some(i) =
             (0..legs.len()).find(|&i| !done[i] && now.saturating_sub(last_fresh[i]) > timeout_ns)
         {
@@ -375,7 +375,7 @@ fn run_loop(
 /// - Periods the runner slept through: the FMU steps through them with this
 ///   newer state, so its clock stays the plant's; those torques are not sent.
 fn command_for(
-    leg: &mut Leg,
+    leg: &mut ControlledLeg,
     vrs: &Vrs,
     state: &JointState,
     period: f64,
@@ -408,7 +408,7 @@ fn command_for(
 
 /// One leg's doStep from the plant's state at t_k; the torque for period k.
 fn step(
-    leg: &Leg,
+    leg: &ControlledLeg,
     vrs: &Vrs,
     state: &JointState,
     period: f64,
@@ -433,7 +433,7 @@ fn step(
 }
 
 /// The per-leg results, the trace, and each instance terminated.
-fn finish(legs: &mut [Leg], vrs: &Vrs, stats: &mut Stats) {
+fn finish(legs: &mut [ControlledLeg], vrs: &Vrs, stats: &mut Stats) {
     for leg in legs.iter_mut() {
         let mut m = [0.0; 5];
         let _ = leg.slave.get_reals(&vrs.metrics, &mut m);
@@ -455,7 +455,7 @@ fn finish(legs: &mut [Leg], vrs: &Vrs, stats: &mut Stats) {
 }
 
 /// `--trace`: one CSV row per leg and tick.
-pub fn write_trace(path: &Path, legs: &[Leg]) -> Result<(), String> {
+pub fn write_trace(path: &Path, legs: &[ControlledLeg]) -> Result<(), String> {
     let mut s = String::from(
         "leg,k,t,status,q1,q2,q3,qd1,qd2,qd3,applied1,applied2,applied3,tau1,tau2,tau3,misses\n",
     );

@@ -129,7 +129,7 @@ fn every_tick_arrives_in_order_with_the_fmus_values() {
         assert_eq!((t.seq, t.tick), (i as u64, i as u64 + 1), "no gaps");
         assert_eq!(
             (t.version, t.controller),
-            (quadleg_plant::ipc::PROTOCOL_VERSION, 3)
+            (quadleg_plant::ipc::TELEMETRY_VERSION, 3)
         );
         assert_eq!(
             &as_row(t),

@@ -253,10 +253,10 @@ impl Model for LegController {
         });
         self.resync = true;
         self.sync_plant()?;
-        if self.shm.telemetry || self.plant == PlantMode::Shm {
-            if let Some(note) = self.links.open_telemetry(&self.shm)? {
-                log.warn(note);
-            }
+        if (self.shm.telemetry || self.plant == PlantMode::Shm)
+            && let Some(note) = self.links.open_telemetry(&self.shm)?
+        {
+            log.warn(note);
         }
         Ok(())
     }

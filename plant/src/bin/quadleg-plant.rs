@@ -11,7 +11,7 @@ use std::sync::atomic::AtomicBool;
 use clap::Parser;
 use iceoryx2::prelude::ipc;
 use quadleg_plant::ipc::realtime::{self, Driver, Settings};
-use quadleg_plant::ipc::{LegName, node, rt, server};
+use quadleg_plant::ipc::{LegName, node, scheduling, server};
 use quadleg_plant::leg::nominal_initial_joints;
 use quadleg_plant::{Leg, PlantConfig, Vec3};
 
@@ -151,7 +151,7 @@ fn serve_realtime(
         .map(|name| Driver::new(&leg, &PlantConfig::default(), q0, settings).map(|d| (name, d)))
         .collect::<Result<Vec<_>, _>>()?;
     // Each refusal is said once; the plant runs on without it.
-    rt::request("quadleg-plant", cli.rt_priority, cli.cpu);
+    scheduling::request("quadleg-plant", cli.rt_priority, cli.cpu);
     let report = realtime::serve(node, drivers, stop, || {
         eprintln!(
             "quadleg-plant: serving {names} in real time: period {} ms, deadline {} ms, watchdog {} periods (pid {}); stop with Ctrl-C",

@@ -17,7 +17,7 @@ use iceoryx2::service::port_factory::publish_subscribe::PortFactory;
 use super::names::{LegName, Services};
 use super::node::{Role, node, service_name};
 use super::server::IDLE_SPIN;
-use super::{PROTOCOL_VERSION, PlantParams, PlantRequest, PlantResponse, flags, kind, status};
+use super::{LOCKSTEP_VERSION, PlantParams, PlantRequest, PlantResponse, flags, kind, status};
 
 type S = ipc_threadsafe::Service;
 
@@ -167,7 +167,7 @@ impl PlantLink {
     /// One round trip: send, then wait for the response with the same sequence number.
     fn call(&mut self, mut req: PlantRequest) -> Result<PlantResponse, String> {
         self.seq += 1;
-        req.version = PROTOCOL_VERSION;
+        req.version = LOCKSTEP_VERSION;
         req.seq = self.seq;
         if self.notify_next {
             req.flags |= flags::NOTIFY;

@@ -8,7 +8,7 @@ use std::mem::{offset_of, size_of};
 
 use super::names::{LegName, ROOT, Services};
 use super::{
-    JointCommand, JointState, PROTOCOL_VERSION, PlantParams, PlantRequest, PlantResponse,
+    JointCommand, JointState, LOCKSTEP_VERSION, PlantParams, PlantRequest, PlantResponse,
     REALTIME_VERSION, Telemetry, command_flags, flags, kind, state_status, status,
 };
 
@@ -498,7 +498,7 @@ pub fn python_module() -> String {
     );
     let _ = writeln!(
         s,
-        "PROTOCOL_VERSION = {PROTOCOL_VERSION}\nROOT = \"{ROOT}\"\n"
+        "PROTOCOL_VERSION = {LOCKSTEP_VERSION}\nROOT = \"{ROOT}\"\n"
     );
     let _ = writeln!(
         s,

@@ -4,8 +4,9 @@
 //!
 //! Every message is `#[repr(C)]`, holds only fixed-size numbers, and carries a
 //! stable iceoryx2 type name, so that C, C++ and Python peers can declare the same
-//! layout (see `docs/ipc.md`). Bump [`PROTOCOL_VERSION`] and the type names together
-//! whenever a layout changes.
+//! layout (see `docs/ipc.md`). A change a peer cannot live with (a layout, a
+//! setting an opener must match, which side creates a service) bumps the
+//! message's version constant and its type name's `.vN` together.
 
 pub mod client;
 pub mod joint_command;
@@ -14,7 +15,7 @@ pub mod layout;
 pub mod names;
 pub mod node;
 pub mod realtime;
-pub mod rt;
+pub mod scheduling;
 pub mod server;
 pub mod telemetry;
 
@@ -24,8 +25,13 @@ pub use joint_command::{JointCommand, command_flags};
 pub use joint_state::{JointState, state_status};
 pub use names::{LegName, Services};
 
-/// The protocol version every lock-step message carries in its `version` field.
-pub const PROTOCOL_VERSION: u32 = 1;
+/// The version of the lock-step messages ([`PlantRequest`], [`PlantResponse`]),
+/// in their `version` field; Python peers know it as `PROTOCOL_VERSION`.
+pub const LOCKSTEP_VERSION: u32 = 1;
+
+/// The version of [`Telemetry`], in its `version` field (with `.v1` in its type
+/// name).
+pub const TELEMETRY_VERSION: u32 = 1;
 
 /// The version of the real-time messages ([`JointState`], [`JointCommand`]): a
 /// plant that keeps its own time. Version 1's lock-step stays as it is.
@@ -50,7 +56,7 @@ pub mod flags {
 /// Response status codes (the `status` field).
 pub mod status {
     pub const OK: u32 = 0;
-    /// The request's `version` is not [`super::PROTOCOL_VERSION`].
+    /// The request's `version` is not [`super::LOCKSTEP_VERSION`].
     pub const BAD_VERSION: u32 = 1;
     /// Unknown kind, or a NaN, infinite or out-of-range value in the request.
     pub const BAD_REQUEST: u32 = 2;

@@ -20,7 +20,7 @@ use iceoryx2::prelude::*;
 
 use super::names::{LegName, Services};
 use super::node::service_name;
-use super::rt::{now_ns, sleep_until};
+use super::scheduling::{monotonic_ns, sleep_until};
 use super::server::MAX_NODES;
 use super::{JointCommand, JointState, REALTIME_VERSION, command_flags, state_status};
 use crate::{Leg, Plant, PlantConfig, Vec3};
@@ -377,7 +377,7 @@ impl RealTimeLeg {
             .states
             .loan_uninit()
             .map_err(|e| format!("leg `{}`: cannot loan a state sample: {e:?}", self.leg))?;
-        let sample = sample.write_payload(self.driver.state(period_start_ns, now_ns()));
+        let sample = sample.write_payload(self.driver.state(period_start_ns, monotonic_ns()));
         sample
             .send()
             .map(|_| ())
@@ -433,7 +433,7 @@ pub fn serve(
     let (period, deadline) = (settings.period_ns(), settings.deadline_ns());
     ready();
     // Periods start on a whole period from now, so the first one is a full one.
-    let epoch = now_ns() + period;
+    let epoch = monotonic_ns() + period;
     let mut j: u64 = 0;
     let mut overruns = 0;
     while !stop.load(Ordering::Relaxed) {
@@ -456,7 +456,7 @@ pub fn serve(
         // A process stalled past a whole period resumes at the current one; the
         // leg does not move over the periods it slept through.
         let next = j + 1;
-        let behind = now_ns().saturating_sub(epoch) / period;
+        let behind = monotonic_ns().saturating_sub(epoch) / period;
         if behind > next {
             overruns += behind - next;
             j = behind;

@@ -13,7 +13,7 @@ use iceoryx2::prelude::*;
 
 use super::names::{LegName, Services};
 use super::node::service_name;
-use super::{PROTOCOL_VERSION, PlantParams, PlantRequest, PlantResponse, flags, kind, status};
+use super::{LOCKSTEP_VERSION, PlantParams, PlantRequest, PlantResponse, flags, kind, status};
 use crate::{Leg, Link, Plant, PlantConfig, State, Vec3};
 
 /// How long the plant keeps spinning after its last request before it sleeps on
@@ -75,11 +75,11 @@ impl LegState {
     /// Answers one request. Pure: no I/O, so a hardware driver can reuse the rules.
     pub fn handle(&mut self, req: &PlantRequest) -> PlantResponse {
         let mut resp = PlantResponse {
-            version: PROTOCOL_VERSION,
+            version: LOCKSTEP_VERSION,
             seq: req.seq,
             ..PlantResponse::default()
         };
-        resp.status = if req.version != PROTOCOL_VERSION {
+        resp.status = if req.version != LOCKSTEP_VERSION {
             status::BAD_VERSION
         } else {
             match req.kind {

@@ -9,7 +9,7 @@ use iceoryx2::prelude::*;
 
 use super::names::{LegName, Services, TELEMETRY_WAKE};
 use super::node::{Role, node, service_name};
-use super::{PROTOCOL_VERSION, Telemetry};
+use super::{TELEMETRY_VERSION, Telemetry};
 
 type S = ipc_threadsafe::Service;
 
@@ -190,7 +190,7 @@ impl TelemetryPublisher {
     /// is reported, not retried.
     #[inline]
     pub fn publish(&mut self, mut sample: Telemetry) -> Result<(), String> {
-        sample.version = PROTOCOL_VERSION;
+        sample.version = TELEMETRY_VERSION;
         sample.seq = self.seq;
         self.seq += 1;
         let slot = self

@@ -10,15 +10,15 @@ const NOT_LINUX: &str =
 
 /// Monotonic ns since this process first asked. Not comparable between
 /// processes, unlike Linux's CLOCK_MONOTONIC: protocol 2 needs Linux.
-pub fn now_ns() -> u64 {
+pub fn monotonic_ns() -> u64 {
     static ORIGIN: OnceLock<Instant> = OnceLock::new();
     let origin = ORIGIN.get_or_init(Instant::now);
     u64::try_from(origin.elapsed().as_nanos()).unwrap_or(u64::MAX)
 }
 
-/// Sleeps until [`now_ns`] reads `deadline_ns`.
+/// Sleeps until [`monotonic_ns`] reads `deadline_ns`.
 pub fn sleep_until(deadline_ns: u64) {
-    let now = now_ns();
+    let now = monotonic_ns();
     if deadline_ns > now {
         std::thread::sleep(Duration::from_nanos(deadline_ns - now));
     }
@@ -26,7 +26,7 @@ pub fn sleep_until(deadline_ns: u64) {
 
 /// Busy-waits until `deadline_ns`.
 pub fn spin_until(deadline_ns: u64) {
-    while now_ns() < deadline_ns {
+    while monotonic_ns() < deadline_ns {
         std::hint::spin_loop();
     }
 }

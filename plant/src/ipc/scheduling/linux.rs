@@ -1,7 +1,7 @@
 //! Linux's real-time calls.
 
 /// CLOCK_MONOTONIC, ns: the one time base of protocol 2.
-pub fn now_ns() -> u64 {
+pub fn monotonic_ns() -> u64 {
     let mut ts = libc::timespec {
         tv_sec: 0,
         tv_nsec: 0,
@@ -32,7 +32,7 @@ pub fn sleep_until(deadline_ns: u64) {
         if r != libc::EINTR {
             return;
         }
-        if now_ns() >= deadline_ns {
+        if monotonic_ns() >= deadline_ns {
             return;
         }
     }
@@ -41,7 +41,7 @@ pub fn sleep_until(deadline_ns: u64) {
 /// Busy-waits until `deadline_ns`: the last microseconds before a deadline, where
 /// a sleep would wake too late.
 pub fn spin_until(deadline_ns: u64) {
-    while now_ns() < deadline_ns {
+    while monotonic_ns() < deadline_ns {
         std::hint::spin_loop();
     }
 }
