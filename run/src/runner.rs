@@ -88,9 +88,7 @@ pub fn run(cli: &Cli, stop: &AtomicBool) -> Result<(), String> {
             leg.send_safe();
         }
     }
-    if let Some(s) = cli.test_hang_on_stop {
-        std::thread::sleep(Duration::from_secs(s));
-    }
+    cli.faults.hang_on_stop();
     finish(&mut legs, &vrs, &mut stats);
     let traced = cli.trace.as_ref().map_or(Ok(()), |p| write_trace(p, &legs));
     drop(legs);
@@ -306,19 +304,13 @@ fn run_loop(
                 ));
             }
             let began = monotonic_ns();
-            let tau = command_for(
-                leg,
-                vrs,
-                &state,
-                period,
-                cli.test_nan_at.is_some_and(|k| state.k >= k),
-            )
-            .map_err(|e| {
-                format!(
-                    "leg `{}` at t = {} s: {e}; every leg was sent the safe command",
-                    leg.name, state.t
-                )
-            })?;
+            let tau =
+                command_for(leg, vrs, &state, period, cli.faults.nan_at(state.k)).map_err(|e| {
+                    format!(
+                        "leg `{}` at t = {} s: {e}; every leg was sent the safe command",
+                        leg.name, state.t
+                    )
+                })?;
             compute += monotonic_ns() - began;
             if cli.trace.is_some() {
                 leg.trace.push(TraceRow { state, tau });
@@ -331,9 +323,7 @@ fn run_loop(
                 leg.send_safe();
                 continue;
             }
-            if cli.test_delay_ticks.contains(&state.k) {
-                sleep_until(monotonic_ns() + cli.test_delay_us.saturating_mul(1000));
-            }
+            cli.faults.delay(state.k);
             let sent = leg.send(&state, tau, 0)?;
             stats.command.record(sent.saturating_sub(state.stamp_ns));
             if sent > state.period_start_ns + state.deadline_ns {
