@@ -13,6 +13,7 @@ use quadleg_fmi::{
 
 use crate::config::Config;
 use crate::config::params::{Field, Param};
+use quadleg_plant::Vec3;
 
 const AXES: [&str; 3] = ["x", "y", "z"];
 
@@ -62,6 +63,34 @@ pub fn real(
         display_unit,
         range,
     }
+}
+
+/// The elements `name[1]`…`name[3]` of a 3-vector output: element i reads
+/// component i of what `get` returns and is described by `describe(i)`. Both
+/// FMUs declare their vector outputs through this.
+pub fn output3<M: 'static>(
+    name: &str,
+    unit: &'static str,
+    display_unit: Option<&'static str>,
+    what: &str,
+    describe: impl Fn(usize) -> String,
+    get: impl Fn(&mut M) -> quadleg_fmi::Result<Vec3> + Clone + Send + Sync + 'static,
+) -> Vec<Variable<M>> {
+    (0..3)
+        .map(|i| {
+            let get = get.clone();
+            Variable::new(
+                format!("{name}[{}]", i + 1),
+                Causality::Output,
+                describe(i),
+                Value::Real(
+                    real(unit, display_unit, Range::ANY),
+                    Access::read(move |m: &mut M| Ok(get(m)?[i])),
+                ),
+            )
+            .element(name, i, 3, what)
+        })
+        .collect()
 }
 
 /// The whole numbers `[min, max]`.

@@ -19,6 +19,7 @@ pub mod fmi2;
 pub mod fmi3;
 pub mod generated;
 pub mod handles;
+pub mod html;
 pub mod info;
 pub mod instance;
 pub mod model;

@@ -3,6 +3,7 @@
 
 use std::fmt::Write as _;
 
+use quadleg_fmi::html::escape as esc;
 use quadleg_fmi::{Model, Start};
 
 use super::LegPlant;
@@ -28,12 +29,6 @@ reproduces the study's loop; a master that steps both from the same inputs
 (Jacobi, libcosim) applies each torque one period late, which the study's
 <code>io_delay = 1</code> reproduces.</p>
 "#;
-
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-}
 
 /// The page, with one table row per variable.
 pub fn index_html() -> String {

@@ -42,20 +42,15 @@ fn output3(
     what: &str,
     get: fn(&View) -> Vec3,
 ) -> Vec<Var> {
-    (0..3)
-        .map(|i| {
-            Var::new(
-                format!("{name}[{}]", i + 1),
-                Causality::Output,
-                format!("{what}, joint {}", i + 1),
-                Value::Real(
-                    real(unit, Some(display), Range::ANY),
-                    Access::read(move |m: &mut LegPlant| Ok(get(&m.view()?)[i])),
-                ),
-            )
-            .element(name, i, 3, what)
-        })
-        .collect()
+    let describe = |i: usize| format!("{what}, joint {}", i + 1);
+    fmu::output3(
+        name,
+        unit,
+        Some(display),
+        what,
+        describe,
+        move |m: &mut LegPlant| Ok(get(&m.view()?)),
+    )
 }
 
 fn build() -> Vec<Var> {

@@ -6,14 +6,9 @@ use std::fmt::Write as _;
 
 use super::api::why;
 use crate::Model;
+use crate::html::escape as esc;
 use crate::info::ModelInfo;
 use crate::variable::{Causality, Start, Value};
-
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-}
 
 fn start_text(start: &Option<Start>) -> String {
     match start {

@@ -3,15 +3,10 @@
 
 use std::fmt::Write as _;
 
+use quadleg_fmi::html::escape as esc;
 use quadleg_fmi::{Causality, Model, Start, Value};
 
 use super::LegController;
-
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-}
 
 const INTRO: &str = r#"<h1>QuadLegController</h1>
 <p>An FMI 2.0 co-simulation FMU of the three trajectory-tracking controllers for a

@@ -95,24 +95,13 @@ fn output3(
     per: Per,
     get: fn(&View) -> Vec3,
 ) -> Vec<Var> {
-    (0..3)
-        .map(|i| {
-            let which = match per {
-                Per::Axis => format!("{}, {} component", what, AXES[i]),
-                Per::Joint => format!("{what} of joint {}", i + 1),
-            };
-            Var::new(
-                format!("{name}[{}]", i + 1),
-                Causality::Output,
-                which,
-                Value::Real(
-                    real(unit, display, Range::ANY),
-                    Access::read(move |m: &mut Fmu| Ok(get(&m.view()?)[i])),
-                ),
-            )
-            .element(name, i, 3, what)
-        })
-        .collect()
+    let describe = |i: usize| match per {
+        Per::Axis => format!("{}, {} component", what, AXES[i]),
+        Per::Joint => format!("{what} of joint {}", i + 1),
+    };
+    fmu::output3(name, unit, display, what, describe, move |m: &mut Fmu| {
+        Ok(get(&m.view()?))
+    })
 }
 
 fn shm(name: &str, range: Range, description: &str, get: fn(&mut ShmSettings) -> &mut f64) -> Var {
