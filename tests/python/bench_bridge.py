@@ -19,7 +19,7 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
-from conftest import FMU, BridgeProcess, PlantProcess, ROOT, Slave, free_port, unique_leg, zenoh_client  # noqa: E402
+from conftest import FMU, PLANT_MODES, BridgeProcess, PlantProcess, ROOT, Slave, free_port, unique_leg, zenoh_client  # noqa: E402
 
 SOURCE = Path(os.environ.get("QUADLEG_SOURCE", ROOT / "target/release/examples/telemetry_source"))
 from quadleg_ipc import TELEMETRY_FORMAT as RECORD  # generated from the Rust struct
@@ -98,7 +98,7 @@ def unpaced_runs(runs=10):
             s = Slave(md, unzipped, name=f"fast{i}").instantiate()
             s.fmu.setupExperiment(startTime=0.0, stopTime=3.0)
             s.fmu.enterInitializationMode()
-            s.fmu.setInteger([vr["plant"]], [3])
+            s.fmu.setInteger([vr["plant"]], [PLANT_MODES["shm"]])
             s.fmu.setString([vr["leg"]], [leg])
             s.fmu.exitInitializationMode()
             started = time.perf_counter()

@@ -1,8 +1,11 @@
-"""Shared fixtures: the packaged FMU, its variables, the study's numbers, and an
-fmpy slave whose log messages the tests can read."""
+"""Shared fixtures and helpers: the packaged FMU, its variables, the study's
+numbers, an fmpy slave whose log messages the tests can read, the processes a
+test starts, the FMU in shm mode, the sockets of a process, a zenoh client and
+the docs' runnable examples."""
 
 import json
 import os
+import re
 import shutil
 import subprocess
 import tempfile
@@ -19,6 +22,7 @@ from fmpy.fmi2 import (
     fmi2CallbackLoggerTYPE,
 )
 from fmpy import calloc, free
+from fmpy.fmi1 import FMICallException
 from fmpy.logging import addLoggerProxy
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -48,6 +52,57 @@ def _items(type_name):
 CODES = _items("Controller")
 PLANT_MODES = _items("PlantMode")
 NOMINAL_MM = [20.0, 4.0, -12.0]
+
+# The status a refused FMI call returns (fmi2Error, fmi3Error).
+ERROR = 3
+
+
+def fails(s, call, *args, message):
+    """`call(*args)` is refused with an error status and `message` in the log."""
+    with pytest.raises(FMICallException) as e:
+        call(*args)
+    assert e.value.status == ERROR
+    assert message in s.last_error(), s.messages[-3:]
+
+
+def shm_fmu(slave, leg, name="fmu", plant_mode=PLANT_MODES["shm"], controller=CODES["ATJ"], telemetry=False):
+    """A controller instance on `leg`, initialized and ready to step."""
+    s = slave(name).instantiate()
+    s.fmu.setupExperiment(startTime=0.0, stopTime=3.0)
+    s.fmu.enterInitializationMode()
+    s.fmu.setInteger([s.vr["controller"], s.vr["plant"]], [controller, plant_mode])
+    s.fmu.setString([s.vr["leg"]], [leg])
+    s.fmu.setBoolean([s.vr["telemetry"]], [telemetry])
+    s.fmu.exitInitializationMode()
+    return s
+
+
+def sockets_of(pid, listening=False):
+    """(protocol, local address, port) of every socket the process has open; with
+    `listening`, its listening TCP sockets only."""
+    inodes = set()
+    for fd in Path(f"/proc/{pid}/fd").iterdir():
+        try:
+            m = re.match(r"socket:\[(\d+)\]", str(fd.readlink()))
+        except OSError:
+            continue
+        if m:
+            inodes.add(m.group(1))
+    found = []
+    for proto in ["tcp", "tcp6"] if listening else ["tcp", "tcp6", "udp", "udp6"]:
+        for line in Path(f"/proc/{pid}/net/{proto}").read_text().splitlines()[1:]:
+            fields = line.split()
+            if fields[9] in inodes and (not listening or fields[3] == "0A"):  # 0A: LISTEN
+                address, port = fields[1].split(":")
+                found.append((proto, address, int(port, 16)))
+    return found
+
+
+def documented(doc, name):
+    """The fenced block of `docs/<doc>` marked `<!-- example: NAME -->`."""
+    m = re.search(rf"<!-- example: {re.escape(name)} -->\n```\w+\n(.*?)```", (ROOT / "docs" / doc).read_text(), re.S)
+    assert m, f"docs/{doc} has no `{name}` example"
+    return m.group(1)
 
 
 @pytest.fixture(scope="session")
@@ -320,14 +375,25 @@ def bridge():
         b.stop()
 
 
-def zenoh_client(port):
+def zenoh_client_config(endpoint, ca=None):
+    """A zenoh client of `endpoint` that scouts nothing (TLS with `ca` when given)."""
     import zenoh
 
     conf = zenoh.Config()
     conf.insert_json5("mode", '"client"')
-    conf.insert_json5("connect/endpoints", f'["tcp/127.0.0.1:{port}"]')
+    conf.insert_json5("connect/endpoints", json.dumps([endpoint]))
     conf.insert_json5("scouting/multicast/enabled", "false")
-    return zenoh.open(conf)
+    conf.insert_json5("scouting/gossip/enabled", "false")
+    if ca:
+        conf.insert_json5("transport/link/tls/root_ca_certificate", json.dumps(str(ca)))
+    return conf
+
+
+def zenoh_client(port):
+    """A zenoh session, a client of the bridge on loopback `port`."""
+    import zenoh
+
+    return zenoh.open(zenoh_client_config(f"tcp/127.0.0.1:{port}"))
 
 
 @pytest.fixture

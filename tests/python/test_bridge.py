@@ -1,19 +1,17 @@
 """quadleg-bridge: iceoryx2 telemetry over zenoh, watched by eclipse-zenoh subscribers."""
 
 import json
-import re
 import signal
 import struct
 import subprocess
 import sys
 import threading
 import time
-from pathlib import Path
 
 import pytest
 import zenoh
 
-from conftest import BRIDGE, CODES, PLANT_MODES, ROOT, unique_leg, zenoh_client
+from conftest import BRIDGE, CODES, PLANT_MODES, ROOT, documented, shm_fmu, sockets_of, unique_leg, zenoh_client
 
 T = 1e-3
 from quadleg_ipc import TELEMETRY_FORMAT as RECORD  # generated from the Rust struct
@@ -23,17 +21,6 @@ WATCH = ["q[1]", "q[2]", "q[3]", "tau[1]", "tau[2]", "tau[3]", "rmse_norm", "ene
 def watched(r):
     """The fields of a record that WATCH names, in that order."""
     return [*r[5:8], *r[20:23], r[32], r[33]]
-
-
-def shm_fmu(slave, leg, name="fmu", plant_mode=3, controller=CODES["ATJ"], telemetry=False):
-    s = slave(name).instantiate()
-    s.fmu.setupExperiment(startTime=0.0, stopTime=3.0)
-    s.fmu.enterInitializationMode()
-    s.fmu.setInteger([s.vr["controller"], s.vr["plant"]], [controller, plant_mode])
-    s.fmu.setString([s.vr["leg"]], [leg])
-    s.fmu.setBoolean([s.vr["telemetry"]], [telemetry])
-    s.fmu.exitInitializationMode()
-    return s
 
 
 def paced(s, t0, t1, every=None):
@@ -111,7 +98,7 @@ def test_a_service_made_with_the_earlier_settings_is_opened_as_it_is(slave, brid
     b = b.enable_safe_overflow(True)
     for setting, value in earlier.items():
         b = getattr(b, setting)(value)
-    service = b.create()  # kept open for the whole test
+    service = b.create()
     br = bridge()
     with zenoh_client(br.port) as session:
         got = Collector(session, f"quadleg/{leg}/telemetry")
@@ -128,6 +115,7 @@ def test_a_service_made_with_the_earlier_settings_is_opened_as_it_is(slave, brid
         f"the telemetry service of leg `{leg}` was made by a peer with a history of 256 (this build makes 2048), "
         "subscriber buffers of 256 (this build makes 2048)" in err
     ), err
+    del service  # the peer's service stayed open throughout
 
 
 def test_status_queryable_answers_with_the_latest_sample(slave, plant, bridge):
@@ -156,7 +144,7 @@ def test_liveliness_appears_and_disappears(slave, bridge):
     events = []
     with zenoh_client(b.port) as session:
         sub = session.liveliness().declare_subscriber("quadleg/*/alive", lambda s: events.append((str(s.key_expr), s.kind)))
-        s = shm_fmu(slave, leg, plant_mode=1, telemetry=True)  # embedded, publishing telemetry
+        s = shm_fmu(slave, leg, plant_mode=PLANT_MODES["embedded"], telemetry=True)  # publishing telemetry
         deadline = time.monotonic() + 3
         while (f"quadleg/{leg}/alive", zenoh.SampleKind.PUT) not in events and time.monotonic() < deadline:
             time.sleep(0.02)
@@ -179,7 +167,7 @@ def test_bridge_killed_and_restarted_mid_run(slave, plant, bridge):
         got = Collector(session, f"quadleg/{leg}/telemetry")
         s = shm_fmu(slave, leg, controller=CODES["TJ"])
         wait_alive(session, leg)
-        reference = shm_fmu(slave, leg, name="reference", plant_mode=1, controller=CODES["TJ"])
+        reference = shm_fmu(slave, leg, name="reference", plant_mode=PLANT_MODES["embedded"], controller=CODES["TJ"])
         restarted = {}
 
         def chaos(k):
@@ -202,26 +190,6 @@ def test_bridge_killed_and_restarted_mid_run(slave, plant, bridge):
     assert after == list(range(after[0], 2000)), "and has no gaps since"
 
 
-def sockets_of(pid):
-    """(protocol, local address, port) of every socket the process has open."""
-    inodes = set()
-    for fd in Path(f"/proc/{pid}/fd").iterdir():
-        try:
-            m = re.match(r"socket:\[(\d+)\]", str(fd.readlink()))
-        except OSError:
-            continue
-        if m:
-            inodes.add(m.group(1))
-    found = []
-    for proto in ["tcp", "tcp6", "udp", "udp6"]:
-        for line in Path(f"/proc/{pid}/net/{proto}").read_text().splitlines()[1:]:
-            fields = line.split()
-            if fields[9] in inodes:
-                address, port = fields[1].split(":")
-                found.append((proto, address, int(port, 16)))
-    return found
-
-
 LOOPBACK = {"0100007F", "00000000000000000000000001000000"}  # 127.0.0.1 and ::1
 
 
@@ -229,7 +197,7 @@ def test_no_socket_is_opened_beyond_loopback(slave, bridge):
     leg = unique_leg("sock")
     b = bridge()
     with zenoh_client(b.port) as session:
-        s = shm_fmu(slave, leg, plant_mode=1, telemetry=True)
+        s = shm_fmu(slave, leg, plant_mode=PLANT_MODES["embedded"], telemetry=True)
         wait_alive(session, leg)
         paced(s, 0.0, 0.1)
         found = sockets_of(b.proc.pid)
@@ -241,8 +209,7 @@ def test_no_socket_is_opened_beyond_loopback(slave, bridge):
 
 
 def test_the_documented_python_subscriber_runs(slave, bridge):
-    text = (ROOT / "docs/telemetry.md").read_text()
-    code = re.search(r"<!-- example: subscriber -->\n```python\n(.*?)```", text, re.S).group(1)
+    code = documented("telemetry.md", "subscriber")
     assert 8 <= len(code.strip().splitlines()) <= 16
     assert (ROOT / "docs/examples/subscriber.py").read_text() == code, "docs/examples/subscriber.py is the same code"
     leg = unique_leg("doc")
@@ -250,7 +217,7 @@ def test_the_documented_python_subscriber_runs(slave, bridge):
     code = code.replace("7447", str(b.port))
     example = subprocess.Popen([sys.executable, "-c", code, "5"], stdout=subprocess.PIPE, text=True)
     time.sleep(1.0)  # let it connect
-    s = shm_fmu(slave, leg, plant_mode=1, telemetry=True)
+    s = shm_fmu(slave, leg, plant_mode=PLANT_MODES["embedded"], telemetry=True)
     paced(s, 0.0, 0.5)
     out, _ = example.communicate(timeout=10)
     lines = out.strip().splitlines()
@@ -262,7 +229,7 @@ def test_decimation_and_batching(slave, bridge):
     b = bridge("--decimate", "10", "--batch", "5", "--flush-ms", "1000")
     with zenoh_client(b.port) as session:
         got = Collector(session, f"quadleg/{leg}/telemetry")
-        s = shm_fmu(slave, leg, plant_mode=1, telemetry=True)
+        s = shm_fmu(slave, leg, plant_mode=PLANT_MODES["embedded"], telemetry=True)
         wait_alive(session, leg)
         paced(s, 0.0, 0.5)
         time.sleep(0.2)

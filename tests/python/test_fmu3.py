@@ -13,9 +13,8 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi3 import FMU3Slave, fmi3FMUState, fmi3ValueReference
 from fmpy.validation import validate_fmu
 
-from conftest import CODES, FMU, PLANT_FMU3, study_run
+from conftest import CODES, ERROR, FMU, PLANT_FMU3, fails, study_run
 
-ERROR = 3
 OUTPUTS = ["rmse", "rmse_norm", "energy"]
 
 
@@ -101,13 +100,6 @@ def slave3(md3, unzipped3):
     for s in made:
         if getattr(s.fmu, "component", None):
             s.close()
-
-
-def fails(s, call, *args, message):
-    with pytest.raises(FMICallException) as e:
-        call(*args)
-    assert e.value.status == ERROR
-    assert message in s.last_error(), s.messages[-3:]
 
 
 @pytest.mark.parametrize("path", ["controller", "plant"])

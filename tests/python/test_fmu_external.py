@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import leg
-from conftest import CODES
+from conftest import CODES, PLANT_MODES
 
 T = 1e-3
 JOINTS = ["q[1]", "q[2]", "q[3]", "qd[1]", "qd[2]", "qd[3]"]
@@ -20,7 +20,7 @@ def test_external_mode_reproduces_the_embedded_torques_exactly(slave, controller
     """Fed the embedded plant's state, the external controller computes the same τ_k."""
     code = CODES[controller]
     embedded = slave("embedded").start(ints={"controller": code})
-    external = slave("external").start(ints={"controller": code, "plant": 2})
+    external = slave("external").start(ints={"controller": code, "plant": PLANT_MODES["external"]})
     state = embedded.get(*JOINTS)
     for k in range(1000):
         external.set_real(meas(state[:3], state[3:]))
@@ -33,7 +33,7 @@ def test_external_mode_reproduces_the_embedded_torques_exactly(slave, controller
 def test_closed_loop_around_a_plant_the_test_integrates(slave):
     """TJ closed around the numpy leg: the run tracks the embedded one."""
     embedded = slave("embedded").start(ints={"controller": CODES["TJ"]}, stop_time=0.5)
-    external = slave("external").start(ints={"controller": CODES["TJ"], "plant": 2}, stop_time=0.5)
+    external = slave("external").start(ints={"controller": CODES["TJ"], "plant": PLANT_MODES["external"]}, stop_time=0.5)
     q = np.array(embedded.get("q[1]", "q[2]", "q[3]"))
     qd = np.zeros(3)
     worst = 0.0
@@ -51,7 +51,7 @@ def test_closed_loop_around_a_plant_the_test_integrates(slave):
 
 
 def test_external_outputs_describe_the_measurement(slave):
-    s = slave().start(ints={"plant": 2})
+    s = slave().start(ints={"plant": PLANT_MODES["external"]})
     q = [0.0, -3.4, 0.84]
     s.set_real(meas(q, [0.1, 0.2, 0.3]))
     s.fmu.doStep(0.0, T)

@@ -5,19 +5,10 @@ import ctypes
 import math
 
 import pytest
-from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2CallbackFunctions
 
-from conftest import CODES
+from conftest import ERROR, PLANT_MODES, fails
 
-ERROR = 3
-
-
-def fails(s, call, *args, message):
-    with pytest.raises(FMICallException) as e:
-        call(*args)
-    assert e.value.status == ERROR
-    assert message in s.last_error(), s.messages[-3:]
 
 
 def test_wrong_guid_and_empty_name_are_refused(slave):
@@ -114,7 +105,7 @@ def test_a_step_past_the_stop_time_is_refused_first(slave):
 
 
 def test_nan_inputs_in_external_mode(slave):
-    s = slave().start(ints={"plant": 2})
+    s = slave().start(ints={"plant": PLANT_MODES["external"]})
     fails(s, s.set_real, {"q_meas[2]": math.nan}, message="`q_meas[2]` = NaN is not a finite number")
     s.fmu.reset()
     s.fmu.enterInitializationMode()

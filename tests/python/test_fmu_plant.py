@@ -6,23 +6,14 @@ import zipfile
 from pathlib import Path
 
 import pytest
-from fmpy.fmi1 import FMICallException
 from fmpy.validation import validate_fmu
 
-from conftest import CODES, PLANT_MODES, ROOT
+from conftest import CODES, ERROR, PLANT_MODES, ROOT, fails
 
 T = 1e-3
-ERROR = 3
 Q = ["q[1]", "q[2]", "q[3]"]
 QD = ["qd[1]", "qd[2]", "qd[3]"]
 TAU = ["tau[1]", "tau[2]", "tau[3]"]
-
-
-def fails(s, call, *args, message):
-    with pytest.raises(FMICallException) as e:
-        call(*args)
-    assert e.value.status == ERROR
-    assert message in s.last_error(), s.messages[-3:]
 
 
 def test_fmpy_validate_and_the_xsd_accept_it(plant_fmu_path):

@@ -14,7 +14,7 @@ from libcosimpy.CosimExecution import CosimExecution
 from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
 from libcosimpy.CosimObserver import CosimObserver
 
-from conftest import ROOT, CODES
+from conftest import CODES, PLANT_MODES, ROOT
 
 MS = 1_000_000  # libcosim counts time in nanoseconds
 STEPS = 3000
@@ -148,7 +148,7 @@ def test_fmpy_ssp_measures_q_equal_zero_first(ssp_path, slave):
     (TJ: ATJ's first torque is zero whatever it measures, its gains starting at 0.)"""
     result = fmpy_ssp(ssp_path, steps=1, controller="TJ")
     first = [result[f"controller.tau[{i}]"][0] for i in (1, 2, 3)]
-    probe = slave("probe").start(ints={"controller": CODES["TJ"], "plant": 2})
+    probe = slave("probe").start(ints={"controller": CODES["TJ"], "plant": PLANT_MODES["external"]})
     probe.fmu.doStep(0.0, 1e-3)  # q_meas, qd_meas at their start value 0
     assert first == probe.get(*TAU)
     _, tau, _ = embedded_run(slave, io_delay=1, steps=1, controller="TJ")

@@ -11,13 +11,12 @@ import subprocess
 import struct
 import threading
 import time
-from pathlib import Path
 
 import pytest
 import websockets
 from mcap_ros2._dynamic import generate_dynamic
 
-from conftest import CODES, FMU, PLANT, ROOT, RUN, Process, unique_leg
+from conftest import CODES, FMU, PLANT, ROOT, RUN, Process, shm_fmu, sockets_of, unique_leg
 
 T = 1e-3
 URDF = (ROOT / "urdf/quadleg_leg.urdf").read_text()
@@ -32,16 +31,6 @@ def live_bridge(bridge, *args, addr="127.0.0.1:0"):
     m = re.search(r"Foxglove live view on (ws://\S+)", line)
     assert m, line
     return b, m.group(1)
-
-
-def shm_fmu(slave, leg, controller):
-    s = slave("fmu").instantiate()
-    s.fmu.setupExperiment(startTime=0.0, stopTime=3.0)
-    s.fmu.enterInitializationMode()
-    s.fmu.setInteger([s.vr["controller"], s.vr["plant"]], [controller, 3])
-    s.fmu.setString([s.vr["leg"]], [leg])
-    s.fmu.exitInitializationMode()
-    return s
 
 
 class Watcher(threading.Thread):
@@ -128,7 +117,7 @@ def test_the_live_view_streams_every_tick_at_1khz_with_the_fmus_values(slave, pl
     topics = {f"/quadleg/{leg}/{n}" for n in ["joint_states", "foot", "foot_desired", "metrics"]} | {"/tf", "/robot_description"}
     watcher = Watcher(url, topics, seconds=20.0)
     watcher.start()
-    s = shm_fmu(slave, leg, CODES["ATJ"])
+    s = shm_fmu(slave, leg, controller=CODES["ATJ"])
     # The leg's channels are advertised with its first samples, and the watcher
     # subscribes at once: a live view has no history, so it sees the run from then.
     began = time.time_ns()
@@ -207,22 +196,8 @@ def paced_from(s, k0, k1):
 
 
 def listening_ports(pid):
-    """The TCP ports the process listens on."""
-    inodes = set()
-    for fd in Path(f"/proc/{pid}/fd").iterdir():
-        try:
-            m = re.match(r"socket:\[(\d+)\]", str(fd.readlink()))
-        except OSError:
-            continue
-        if m:
-            inodes.add(m.group(1))
-    ports = set()
-    for proto in ["tcp", "tcp6"]:
-        for line in Path(f"/proc/{pid}/net/{proto}").read_text().splitlines()[1:]:
-            f = line.split()
-            if f[9] in inodes and f[3] == "0A":  # LISTEN
-                ports.add((f[1].split(":")[0], int(f[1].split(":")[1], 16)))
-    return ports
+    """(address, port) of every TCP port the process listens on."""
+    return {(address, port) for _, address, port in sockets_of(pid, listening=True)}
 
 
 def test_the_live_view_is_off_by_default(bridge):

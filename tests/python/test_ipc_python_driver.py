@@ -2,16 +2,14 @@
 shows keeps its own clock and serves a whole quadleg-run run."""
 
 import json
-import re
 import subprocess
 import sys
 
-from conftest import ROOT, RUN, unique_leg
+from conftest import ROOT, RUN, documented, unique_leg
 
 
 def test_the_documented_python_driver_serves_a_real_time_run(tmp_path):
-    text = (ROOT / "docs/ipc.md").read_text()
-    code = re.search(r"<!-- example: python-driver -->\n```python\n(.*?)```", text, re.S).group(1)
+    code = documented("ipc.md", "python-driver")
     leg = unique_leg("pydrv")
     driver = subprocess.Popen([sys.executable, "-c", code, leg], stdout=subprocess.PIPE, text=True, cwd=ROOT)
     try:

@@ -1,16 +1,14 @@
 """docs/ipc.md is enough to write a plant: the Python plant it shows serves a whole
 FMU run in lock-step, answering every request by the documented rules."""
 
-import re
 import subprocess
 import sys
 
-from conftest import CODES, ROOT, unique_leg
+from conftest import CODES, PLANT_MODES, ROOT, documented, unique_leg
 
 
 def test_the_documented_python_plant_serves_an_fmu_run(slave):
-    text = (ROOT / "docs/ipc.md").read_text()
-    code = re.search(r"<!-- example: python-plant -->\n```python\n(.*?)```", text, re.S).group(1)
+    code = documented("ipc.md", "python-plant")
     leg = unique_leg("py")
     plant = subprocess.Popen([sys.executable, "-c", code, leg], stdout=subprocess.PIPE, text=True, cwd=ROOT)
     try:
@@ -18,7 +16,7 @@ def test_the_documented_python_plant_serves_an_fmu_run(slave):
         s = slave("pyplant").instantiate()
         s.fmu.setupExperiment(startTime=0.0, stopTime=1.0)
         s.fmu.enterInitializationMode()
-        s.fmu.setInteger([s.vr["controller"], s.vr["plant"]], [CODES["TJ"], 3])
+        s.fmu.setInteger([s.vr["controller"], s.vr["plant"]], [CODES["TJ"], PLANT_MODES["shm"]])
         s.fmu.setString([s.vr["leg"]], [leg])
         s.fmu.exitInitializationMode()
         start = s.get("q[1]", "q[2]", "q[3]")

@@ -21,7 +21,7 @@ from mcap_ros2.decoder import DecoderFactory
 from rosbags.highlevel import AnyReader
 from rosbags.typesys import Stores, get_typestore
 
-from conftest import BRIDGE, CODES, NOMINAL_MM, QUADLEG, ROOT, free_port, study_run, unique_leg, zenoh_client
+from conftest import BRIDGE, CODES, NOMINAL_MM, QUADLEG, ROOT, free_port, shm_fmu, study_run, unique_leg, zenoh_client
 
 T = 1e-3
 URDF = ROOT / "urdf/quadleg_leg.urdf"
@@ -237,16 +237,6 @@ def test_the_tf_frames_put_the_foot_at_p(study_out, summary):
 # The bridge's recording
 
 
-def shm_fmu(slave, leg, name, controller):
-    s = slave(name).instantiate()
-    s.fmu.setupExperiment(startTime=0.0, stopTime=3.0)
-    s.fmu.enterInitializationMode()
-    s.fmu.setInteger([s.vr["controller"], s.vr["plant"]], [controller, 3])
-    s.fmu.setString([s.vr["leg"]], [leg])
-    s.fmu.exitInitializationMode()
-    return s
-
-
 def paced_outputs(fmus, seconds):
     """Steps every FMU once per 1 ms of wall time; each FMU's outputs after each step."""
     outs = [[] for _ in fmus]
@@ -281,7 +271,7 @@ def test_the_bridge_records_every_sample_of_every_leg(slave, plant, bridge, tmp_
     b = bridge("--record", str(path), *(["--tf-prefix"] if tf_prefix else []))
     assert f"recording to {path}" in b.proc.stderr.readline()
     with zenoh_client(b.port) as session:
-        fmus = [shm_fmu(slave, leg, f"fmu{i}", CODES[c]) for i, (leg, c) in enumerate(zip(legs, ["ATJ", "SMC"]))]
+        fmus = [shm_fmu(slave, leg, name=f"fmu{i}", controller=CODES[c]) for i, (leg, c) in enumerate(zip(legs, ["ATJ", "SMC"]))]
         for leg in legs:
             wait_alive(session, leg)
         outputs = paced_outputs(fmus, 1.5)
@@ -359,7 +349,7 @@ def test_a_disk_that_fills_stops_the_recording_not_the_bridge(slave, plant, brid
 
     with zenoh_client(b.port) as session:
         sub = session.declare_subscriber(f"quadleg/{leg}/telemetry", on)
-        s = shm_fmu(slave, leg, "fmu", CODES["TJ"])
+        s = shm_fmu(slave, leg, controller=CODES["TJ"])
         wait_alive(session, leg)
         paced_outputs([s], 2.0)
         time.sleep(0.3)

@@ -37,8 +37,8 @@ from pathlib import Path
 import pytest
 import zenoh
 
-from conftest import BRIDGE, ROOT, free_port, unique_leg, zenoh_client
-from test_bridge import LOOPBACK, Collector, paced, shm_fmu, sockets_of, wait_alive
+from conftest import BRIDGE, ROOT, documented as documented_in, free_port, shm_fmu, sockets_of, unique_leg, zenoh_client, zenoh_client_config
+from test_bridge import LOOPBACK, Collector, paced, wait_alive
 
 ZENOHD = Path(os.environ.get("QUADLEG_ZENOHD", ROOT / "target/zenohd/bin/zenohd"))
 PEER = Path(__file__).with_name("netns_peer.py")
@@ -55,9 +55,7 @@ def sh(*args, check=True):
 
 def documented(name):
     """A fenced block of docs/telemetry.md, marked `<!-- example: NAME -->`."""
-    m = re.search(rf"<!-- example: {re.escape(name)} -->\n```\w+\n(.*?)```", DOC.read_text(), re.S)
-    assert m, f"docs/telemetry.md has no `{name}` example"
-    return m.group(1)
+    return documented_in("telemetry.md", name)
 
 
 class Started:
@@ -324,14 +322,7 @@ def test_every_sample_reaches_the_lab_through_the_router_over_tcp(lab, certs, st
 
 
 def client(endpoint, ca=None):
-    conf = zenoh.Config()
-    conf.insert_json5("mode", '"client"')
-    conf.insert_json5("connect/endpoints", json.dumps([endpoint]))
-    conf.insert_json5("scouting/multicast/enabled", "false")
-    conf.insert_json5("scouting/gossip/enabled", "false")
-    if ca:
-        conf.insert_json5("transport/link/tls/root_ca_certificate", json.dumps(str(ca)))
-    return conf
+    return zenoh_client_config(endpoint, ca)
 
 
 def test_every_sample_reaches_the_lab_over_tls_and_a_client_without_the_ca_is_refused(
