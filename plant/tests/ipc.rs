@@ -7,6 +7,7 @@ use std::time::Duration;
 
 use iceoryx2::prelude::*;
 use quadleg_plant::ipc::client::{PlantLink, WaitPolicy};
+use quadleg_plant::ipc::error::LinkError;
 use quadleg_plant::ipc::names::{LegName, Services};
 use quadleg_plant::ipc::node::{Role, config};
 use quadleg_plant::ipc::server::{LegState, params_of};
@@ -175,6 +176,11 @@ fn connecting_to_a_leg_nobody_serves_fails_at_once() {
     };
     assert!(started.elapsed() < Duration::from_millis(500));
     assert!(
+        matches!(&e, LinkError::NoPlant { leg: l, .. } if *l == leg),
+        "{e}"
+    );
+    let e = e.to_string();
+    assert!(
         e.contains("no plant serves leg") && e.contains(&format!("quadleg-plant --leg {leg}")),
         "{e}"
     );
@@ -201,9 +207,16 @@ fn the_plant_process_serves_and_cleans_up_on_sigterm() {
     );
     let err = link.step([0.0; 3], -1.0).unwrap_err();
     assert!(
-        err.contains("refused") && err.contains("bad request"),
+        matches!(
+            err,
+            LinkError::Refused {
+                status: status::BAD_REQUEST,
+                ..
+            }
+        ),
         "{err}"
     );
+    assert!(err.to_string().contains("refused") && err.to_string().contains("bad request"));
     drop(link);
 
     let status = plant.signal(libc::SIGTERM);

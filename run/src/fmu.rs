@@ -12,6 +12,8 @@ use std::collections::VecDeque;
 use std::ffi::{CString, c_char, c_int, c_void};
 use std::path::Path;
 
+use crate::error::FmuError;
+
 use fmi_schema::fmi2::{Causality, Fmi2ModelDescription, ScalarVariable, ScalarVariableElement};
 use quadleg_fmi::fmi2::ffi::{
     CallbackFunctions, Component, ComponentEnvironment, FmiString, ValueReference, callbacks_with,
@@ -77,71 +79,89 @@ fn kind(v: &ScalarVariable) -> Kind {
 }
 
 /// Unpacks `archive` into `dir`, refusing entries that would land outside it.
-fn unpack(archive: &Path, dir: &Path) -> Result<(), String> {
-    let file = std::fs::File::open(archive)
-        .map_err(|e| format!("cannot open the FMU {}: {e}", archive.display()))?;
-    let mut zip = zip::ZipArchive::new(file)
-        .map_err(|e| format!("{} is not an FMU (zip) archive: {e}", archive.display()))?;
+fn unpack(archive: &Path, dir: &Path) -> Result<(), FmuError> {
+    let file = std::fs::File::open(archive).map_err(|source| FmuError::Open {
+        path: archive.into(),
+        source,
+    })?;
+    let mut zip = zip::ZipArchive::new(file).map_err(|e| FmuError::NotAnArchive {
+        path: archive.into(),
+        detail: e.to_string(),
+    })?;
+    let failed = |e: &dyn std::fmt::Display| FmuError::Unpack {
+        path: archive.into(),
+        detail: e.to_string(),
+    };
     for i in 0..zip.len() {
-        let mut entry = zip.by_index(i).map_err(|e| e.to_string())?;
+        let mut entry = zip.by_index(i).map_err(|e| failed(&e))?;
         let Some(rel) = entry.enclosed_name() else {
-            return Err(format!(
-                "{}: entry {:?} escapes the archive",
-                archive.display(),
-                entry.name()
-            ));
+            return Err(FmuError::EntryEscapes {
+                path: archive.into(),
+                entry: entry
+                    .name()
+                    .map_or_else(|e| e.to_string(), |n| n.into_owned()),
+            });
         };
         let path = dir.join(rel);
         if entry.is_dir() {
-            std::fs::create_dir_all(&path).map_err(|e| e.to_string())?;
+            std::fs::create_dir_all(&path).map_err(|e| failed(&e))?;
             continue;
         }
         if let Some(parent) = path.parent() {
-            std::fs::create_dir_all(parent).map_err(|e| e.to_string())?;
+            std::fs::create_dir_all(parent).map_err(|e| failed(&e))?;
         }
-        let mut out = std::fs::File::create(&path).map_err(|e| e.to_string())?;
-        std::io::copy(&mut entry, &mut out).map_err(|e| e.to_string())?;
+        let mut out = std::fs::File::create(&path).map_err(|e| failed(&e))?;
+        std::io::copy(&mut entry, &mut out).map_err(|e| failed(&e))?;
     }
     Ok(())
 }
 
 impl Fmu {
     /// Unpacks and loads the co-simulation FMU at `archive`.
-    pub fn load(archive: &Path) -> Result<Self, String> {
+    pub fn load(archive: &Path) -> Result<Self, FmuError> {
         let dir = tempfile::Builder::new()
             .prefix("quadleg-run-")
             .tempdir()
-            .map_err(|e| format!("cannot make a directory to unpack the FMU into: {e}"))?;
+            .map_err(|e| FmuError::Unpack {
+                path: archive.into(),
+                detail: format!("cannot make a directory to unpack it into: {e}"),
+            })?;
         Self::load_into(archive, dir)
     }
 
-    fn load_into(archive: &Path, tmp: tempfile::TempDir) -> Result<Self, String> {
+    fn load_into(archive: &Path, tmp: tempfile::TempDir) -> Result<Self, FmuError> {
         let dir = tmp.path();
         unpack(archive, dir)?;
+        let described = |detail: String| FmuError::Description {
+            path: archive.into(),
+            detail,
+        };
         let xml = std::fs::read_to_string(dir.join("modelDescription.xml"))
-            .map_err(|e| format!("{}: no modelDescription.xml: {e}", archive.display()))?;
-        let md: Fmi2ModelDescription = fmi_schema::deserialize(&xml)
-            .map_err(|e| format!("{}: modelDescription.xml: {e}", archive.display()))?;
+            .map_err(|e| described(format!("cannot read it: {e}")))?;
+        let md: Fmi2ModelDescription =
+            fmi_schema::deserialize(&xml).map_err(|e| described(e.to_string()))?;
         let cs = md
             .co_simulation
             .as_ref()
-            .ok_or_else(|| format!("{} is not a co-simulation FMU", archive.display()))?;
+            .ok_or_else(|| FmuError::NotCoSimulation {
+                path: archive.into(),
+            })?;
         // The binary of the platform this runner was built for.
-        let platform = quadleg_fmi::Platform::current()
-            .ok_or("quadleg-run was built for a platform that the FMUs carry no binary for")?;
+        let platform = quadleg_fmi::Platform::current().ok_or(FmuError::UnknownPlatform)?;
         let so = dir.join(platform.binary(2, &cs.model_identifier));
         if !so.is_file() {
-            return Err(format!(
-                "{} carries no binary for {} ({}): is it an FMU of another platform?",
-                archive.display(),
-                platform.fmi2_folder(),
-                platform.rust_target()
-            ));
+            return Err(FmuError::NoBinary {
+                path: archive.into(),
+                folder: platform.fmi2_folder(),
+                target: platform.rust_target(),
+            });
         }
         // SAFETY: loading a library runs its initialisers; an FMU is trusted code
         // the user chose to run, as in every FMI master.
-        let library = unsafe { libloading::Library::new(&so) }
-            .map_err(|e| format!("cannot load {}: {e}", so.display()))?;
+        let library = unsafe { libloading::Library::new(&so) }.map_err(|e| FmuError::Library {
+            path: so.clone(),
+            detail: e.to_string(),
+        })?;
         let functions = resolve(&library, &so)?;
         let variables = md
             .get_model_variables()
@@ -152,8 +172,8 @@ impl Fmu {
                 causality: v.causality.clone(),
             })
             .collect();
-        let resources = CString::new(format!("file://{}", dir.join("resources").display()))
-            .map_err(|e| e.to_string())?;
+        let uri = format!("file://{}", dir.join("resources").display());
+        let resources = CString::new(uri.clone()).map_err(|_| FmuError::Nul(uri))?;
         Ok(Self {
             guid: md.guid.clone(),
             variables,
@@ -164,21 +184,29 @@ impl Fmu {
         })
     }
 
-    pub fn variable(&self, name: &str) -> Result<&Variable, String> {
+    pub fn variable(&self, name: &str) -> Result<&Variable, FmuError> {
         self.variables
             .iter()
             .find(|v| v.name == name)
-            .ok_or_else(|| format!("the FMU has no variable `{name}`"))
+            .ok_or_else(|| FmuError::NoVariable(name.to_owned()))
     }
 }
 
-fn resolve(lib: &libloading::Library, so: &Path) -> Result<Functions, String> {
-    fn get<T: Copy>(lib: &libloading::Library, so: &Path, name: &str) -> Result<T, String> {
+fn resolve(lib: &libloading::Library, so: &Path) -> Result<Functions, FmuError> {
+    fn get<T: Copy>(
+        lib: &libloading::Library,
+        so: &Path,
+        name: &'static str,
+    ) -> Result<T, FmuError> {
         // SAFETY: each name is an FMI 2.0 function whose C signature is the type it
         // is read as (FMI 2.0 §2.1, fmi2FunctionTypes.h).
         unsafe { lib.get::<T>(name.as_bytes()) }
             .map(|s| *s)
-            .map_err(|e| format!("{} does not export {name}: {e}", so.display()))
+            .map_err(|e| FmuError::MissingFunction {
+                path: so.into(),
+                function: name,
+                detail: e.to_string(),
+            })
     }
     Ok(Functions {
         instantiate: get(lib, so, "fmi2Instantiate")?,
@@ -253,7 +281,7 @@ pub struct Slave<'a> {
 }
 
 impl<'a> Slave<'a> {
-    pub fn new(fmu: &'a Fmu, name: &str) -> Result<Self, String> {
+    pub fn new(fmu: &'a Fmu, name: &str) -> Result<Self, FmuError> {
         let messages = Box::<Messages>::default();
         let env = &*messages as *const Messages as *mut c_void;
         // SAFETY: `Status` is a `#[repr(C)]` int-sized enum, so a logger taking a
@@ -269,8 +297,9 @@ impl<'a> Slave<'a> {
         callbacks.allocate_memory = Some(calloc);
         callbacks.free_memory = Some(free);
         let callbacks = Box::new(callbacks);
-        let cname = CString::new(name).map_err(|e| e.to_string())?;
-        let guid = CString::new(fmu.guid.as_str()).map_err(|e| e.to_string())?;
+        let nul = |s: &str| FmuError::Nul(s.to_owned());
+        let cname = CString::new(name).map_err(|_| nul(name))?;
+        let guid = CString::new(fmu.guid.as_str()).map_err(|_| nul(&fmu.guid))?;
         // SAFETY: valid strings; callbacks and messages are boxed and outlive the
         // instance (freed in Drop before they are).
         let c = unsafe {
@@ -291,7 +320,7 @@ impl<'a> Slave<'a> {
             _callbacks: callbacks,
         };
         if c.is_null() {
-            return Err(format!("fmi2Instantiate failed{}", slave.why()));
+            return Err(FmuError::Instantiate { why: slave.why() });
         }
         Ok(slave)
     }
@@ -306,45 +335,45 @@ impl<'a> Slave<'a> {
         }
     }
 
-    fn check(&self, status: c_int, what: &str) -> Result<(), String> {
+    fn check(&self, status: c_int, call: &str) -> Result<(), FmuError> {
         // FMI 2.0: 0 OK, 1 Warning; anything else (Discard, Error, Fatal, Pending,
         // or a value no FMU should return) is a failure.
         if status == 0 || status == 1 {
             Ok(())
         } else {
-            Err(format!(
-                "{what} returned {}{}",
-                status_name(status),
-                self.why()
-            ))
+            Err(FmuError::Call {
+                call: call.to_owned(),
+                status: status_name(status),
+                why: self.why(),
+            })
         }
     }
 
-    pub fn setup(&self, start: f64) -> Result<(), String> {
+    pub fn setup(&self, start: f64) -> Result<(), FmuError> {
         // SAFETY: a live instance of this FMU.
         let s = unsafe { (self.fmu.functions.setup)(self.c, 0, 0.0, start, 0, 0.0) };
         self.check(s, "fmi2SetupExperiment")
     }
 
-    pub fn enter_init(&self) -> Result<(), String> {
+    pub fn enter_init(&self) -> Result<(), FmuError> {
         // SAFETY: a live instance of this FMU.
         let s = unsafe { (self.fmu.functions.enter_init)(self.c) };
         self.check(s, "fmi2EnterInitializationMode")
     }
 
-    pub fn exit_init(&self) -> Result<(), String> {
+    pub fn exit_init(&self) -> Result<(), FmuError> {
         // SAFETY: a live instance of this FMU.
         let s = unsafe { (self.fmu.functions.exit_init)(self.c) };
         self.check(s, "fmi2ExitInitializationMode")
     }
 
-    pub fn terminate(&self) -> Result<(), String> {
+    pub fn terminate(&self) -> Result<(), FmuError> {
         // SAFETY: a live instance of this FMU.
         let s = unsafe { (self.fmu.functions.terminate)(self.c) };
         self.check(s, "fmi2Terminate")
     }
 
-    pub fn get_reals(&self, vrs: &[ValueReference], out: &mut [f64]) -> Result<(), String> {
+    pub fn get_reals(&self, vrs: &[ValueReference], out: &mut [f64]) -> Result<(), FmuError> {
         assert_eq!(vrs.len(), out.len());
         // SAFETY: arrays of vrs.len() elements each.
         let s = unsafe {
@@ -353,14 +382,14 @@ impl<'a> Slave<'a> {
         self.check(s, "fmi2GetReal")
     }
 
-    pub fn get_integer(&self, vr: ValueReference) -> Result<i32, String> {
+    pub fn get_integer(&self, vr: ValueReference) -> Result<i32, FmuError> {
         let mut v: c_int = 0;
         // SAFETY: one value reference and one out-value.
         let s = unsafe { (self.fmu.functions.get_integer)(self.c, &vr, 1, &mut v) };
         self.check(s, "fmi2GetInteger").map(|()| v)
     }
 
-    pub fn set_reals(&self, vrs: &[ValueReference], values: &[f64]) -> Result<(), String> {
+    pub fn set_reals(&self, vrs: &[ValueReference], values: &[f64]) -> Result<(), FmuError> {
         assert_eq!(vrs.len(), values.len());
         // SAFETY: arrays of vrs.len() elements each.
         let s = unsafe {
@@ -369,28 +398,28 @@ impl<'a> Slave<'a> {
         self.check(s, "fmi2SetReal")
     }
 
-    pub fn set_integer(&self, vr: ValueReference, value: i32) -> Result<(), String> {
+    pub fn set_integer(&self, vr: ValueReference, value: i32) -> Result<(), FmuError> {
         // SAFETY: one value reference and one value.
         let s = unsafe { (self.fmu.functions.set_integer)(self.c, &vr, 1, &value) };
         self.check(s, "fmi2SetInteger")
     }
 
-    pub fn set_boolean(&self, vr: ValueReference, value: bool) -> Result<(), String> {
+    pub fn set_boolean(&self, vr: ValueReference, value: bool) -> Result<(), FmuError> {
         let v = c_int::from(value);
         // SAFETY: one value reference and one value.
         let s = unsafe { (self.fmu.functions.set_boolean)(self.c, &vr, 1, &v) };
         self.check(s, "fmi2SetBoolean")
     }
 
-    pub fn set_string(&self, vr: ValueReference, value: &str) -> Result<(), String> {
-        let v = CString::new(value).map_err(|e| e.to_string())?;
+    pub fn set_string(&self, vr: ValueReference, value: &str) -> Result<(), FmuError> {
+        let v = CString::new(value).map_err(|_| FmuError::Nul(value.to_owned()))?;
         let p: *const c_char = v.as_ptr();
         // SAFETY: one value reference and one NUL-terminated string.
         let s = unsafe { (self.fmu.functions.set_string)(self.c, &vr, 1, &p) };
         self.check(s, "fmi2SetString")
     }
 
-    pub fn do_step(&self, t: f64, h: f64) -> Result<(), String> {
+    pub fn do_step(&self, t: f64, h: f64) -> Result<(), FmuError> {
         // SAFETY: a live instance of this FMU.
         let s = unsafe { (self.fmu.functions.do_step)(self.c, t, h, 1) };
         self.check(s, &format!("fmi2DoStep at t = {t} s"))

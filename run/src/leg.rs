@@ -12,6 +12,7 @@ use quadleg_plant::ipc::scheduling::monotonic_ns;
 use quadleg_plant::ipc::telemetry::{OUTPUT_VALUES, TelemetryPublisher, fmu_outputs};
 use quadleg_plant::ipc::{JointCommand, JointState, REALTIME_VERSION, command_flags};
 
+use crate::error::{FmuError, RunError};
 use crate::fmu::{Fmu, Slave};
 
 type S = ipc::Service;
@@ -30,9 +31,9 @@ pub struct Vrs {
 }
 
 impl Vrs {
-    pub fn of(fmu: &Fmu) -> Result<Self, String> {
+    pub fn of(fmu: &Fmu) -> Result<Self, FmuError> {
         let vr = |n: &str| fmu.variable(n).map(|v| v.vr);
-        let three = |base: &str| -> Result<[ValueReference; 3], String> {
+        let three = |base: &str| -> Result<[ValueReference; 3], FmuError> {
             Ok([
                 vr(&format!("{base}[1]"))?,
                 vr(&format!("{base}[2]"))?,
@@ -83,16 +84,26 @@ pub struct ControlledLeg<'a> {
 }
 
 impl<'a> ControlledLeg<'a> {
-    pub fn new(node: &Node<S>, name: LegName, slave: Slave<'a>, vrs: &Vrs) -> Result<Self, String> {
-        let controller = slave.get_integer(vrs.controller)? as u32;
-        let telemetry = TelemetryPublisher::new(&name)?;
+    pub fn new(
+        node: &Node<S>,
+        name: LegName,
+        slave: Slave<'a>,
+        vrs: &Vrs,
+    ) -> Result<Self, RunError> {
+        let controller = slave
+            .get_integer(vrs.controller)
+            .map_err(|source| RunError::Setup {
+                leg: name.clone(),
+                source: Box::new(source),
+            })? as u32;
+        let telemetry = TelemetryPublisher::new(&name).map_err(RunError::Ipc)?;
         if let Some(note) = telemetry.note() {
             eprintln!("quadleg-run: {note}");
         }
-        let services = RealTimeServices::open(node, &name)?;
+        let services = RealTimeServices::open(node, &name).map_err(RunError::Ipc)?;
         let names = &services.names;
         let err = |what: &str, service: &str, e: &dyn core::fmt::Debug| {
-            format!("leg `{name}`: {what} {service}: {e:?}")
+            RunError::Ipc(format!("leg `{name}`: {what} {service}: {e:?}"))
         };
         let states = services
             .states
@@ -107,10 +118,10 @@ impl<'a> ControlledLeg<'a> {
             .create()
             .map_err(|e| err("cannot publish on", &names.rt_command, &e))?;
         if services.commands.dynamic_config().number_of_publishers() > 1 {
-            return Err(format!(
-                "leg `{name}`: another controller already sends commands on {}",
-                names.rt_command
-            ));
+            return Err(RunError::SecondController {
+                leg: name,
+                service: names.rt_command.clone(),
+            });
         }
         let wake = services
             .wake
@@ -135,19 +146,19 @@ impl<'a> ControlledLeg<'a> {
 
     /// Takes every state that arrived; returns the newest if it is newer than
     /// `after` (a period start, ns).
-    pub fn receive(&mut self, after: u64) -> Result<Option<JointState>, String> {
+    pub fn receive(&mut self, after: u64) -> Result<Option<JointState>, RunError> {
         let mut fresh = None;
         while let Some(sample) = self
             .states
             .receive()
-            .map_err(|e| format!("leg `{}`: states: {e:?}", self.name))?
+            .map_err(|e| RunError::Ipc(format!("leg `{}`: states: {e:?}", self.name)))?
         {
             let s = *sample;
             if s.version != REALTIME_VERSION {
-                return Err(format!(
-                    "leg `{}`: the plant speaks protocol {}, this runner {REALTIME_VERSION}",
-                    self.name, s.version
-                ));
+                return Err(RunError::Protocol {
+                    leg: self.name.clone(),
+                    plant: s.version,
+                });
             }
             if s.period_start_ns > after {
                 fresh = Some(s);
@@ -158,11 +169,17 @@ impl<'a> ControlledLeg<'a> {
     }
 
     /// Sends the command for period `state.k`; returns when it was sent.
-    pub fn send(&self, state: &JointState, tau: [f64; 3], flags: u32) -> Result<u64, String> {
+    pub fn send(&self, state: &JointState, tau: [f64; 3], flags: u32) -> Result<u64, RunError> {
+        let failed = |what: &str, e: &dyn core::fmt::Debug| {
+            RunError::Ipc(format!(
+                "leg `{}`: cannot {what} a command: {e:?}",
+                self.name
+            ))
+        };
         let sample = self
             .commands
             .loan_uninit()
-            .map_err(|e| format!("leg `{}`: cannot loan a command: {e:?}", self.name))?;
+            .map_err(|e| failed("loan", &e))?;
         let sent_ns = monotonic_ns();
         let sample = sample.write_payload(JointCommand {
             version: REALTIME_VERSION,
@@ -172,9 +189,7 @@ impl<'a> ControlledLeg<'a> {
             state_stamp_ns: state.stamp_ns,
             sent_ns,
         });
-        sample
-            .send()
-            .map_err(|e| format!("leg `{}`: cannot send a command: {e:?}", self.name))?;
+        sample.send().map_err(|e| failed("send", &e))?;
         Ok(sent_ns)
     }
 
@@ -182,7 +197,8 @@ impl<'a> ControlledLeg<'a> {
     /// the command's path. A failure is counted, and said once.
     pub fn publish_telemetry(&mut self, vrs: &Vrs, state: &JointState) {
         let mut v = [0.0; OUTPUT_VALUES];
-        let sent = self.slave.get_reals(&vrs.telemetry, &mut v).and_then(|()| {
+        let read = self.slave.get_reals(&vrs.telemetry, &mut v);
+        let sent = read.map_err(|e| e.to_string()).and_then(|()| {
             self.telemetry.publish(Telemetry::from_outputs(
                 self.controller,
                 state.k,

@@ -5,6 +5,7 @@ use fmi_schema::fmi2::Causality;
 use quadleg_core::ControllerKind;
 use quadleg_fmi::Enumeration;
 
+use crate::error::{FmuError, RunError};
 use crate::fmu::{Fmu, Kind, Slave, Variable};
 
 /// A typed start value.
@@ -21,26 +22,28 @@ pub enum Value {
 pub const OWNED: [&str; 3] = ["plant", "leg", "telemetry"];
 
 /// Parses `NAME=VALUE` for the FMU's variable NAME.
-pub fn parse(fmu: &Fmu, text: &str) -> Result<(Variable, Value), String> {
+pub fn parse(fmu: &Fmu, text: &str) -> Result<(Variable, Value), RunError> {
+    let refused = |why: String| RunError::Set {
+        text: text.to_owned(),
+        why,
+    };
     let (name, value) = text
         .split_once('=')
-        .ok_or_else(|| format!("--set {text}: write NAME=VALUE"))?;
+        .ok_or_else(|| refused("write NAME=VALUE".into()))?;
     let (name, value) = (name.trim(), value.trim());
     if OWNED.contains(&name) {
-        return Err(format!(
-            "--set {text}: the runner sets `{name}` itself (plant = external, leg = each --leg, telemetry published by the runner)"
-        ));
+        return Err(refused(format!(
+            "the runner sets `{name}` itself (plant = external, leg = each --leg, telemetry published by the runner)"
+        )));
     }
-    let v = fmu
-        .variable(name)
-        .map_err(|e| format!("--set {text}: {e}"))?;
+    let v = fmu.variable(name).map_err(|e| refused(e.to_string()))?;
     if v.causality != Causality::Parameter {
-        return Err(format!(
-            "--set {text}: `{name}` is not a parameter (its causality is {})",
+        return Err(refused(format!(
+            "`{name}` is not a parameter (its causality is {})",
             v.causality
-        ));
+        )));
     }
-    let bad = |what: &str| format!("--set {text}: `{value}` is not {what}");
+    let bad = |what: &str| refused(format!("`{value}` is not {what}"));
     let parsed = match v.kind {
         Kind::Real => Value::Real(value.parse().map_err(|_| bad("a number"))?),
         // FMI 2.0 FMUs of this layer write enumerations as Integer (libcosim drops
@@ -63,12 +66,11 @@ pub fn parse(fmu: &Fmu, text: &str) -> Result<(Variable, Value), String> {
 }
 
 /// Sets one start value; the FMU's own checks name a value it refuses.
-pub fn apply(slave: &Slave, var: &Variable, value: &Value) -> Result<(), String> {
+pub fn apply(slave: &Slave, var: &Variable, value: &Value) -> Result<(), FmuError> {
     match value {
         Value::Real(x) => slave.set_reals(&[var.vr], &[*x]),
         Value::Integer(i) => slave.set_integer(var.vr, *i),
         Value::Boolean(b) => slave.set_boolean(var.vr, *b),
         Value::String(s) => slave.set_string(var.vr, s),
     }
-    .map_err(|e| format!("{} = {value:?}: {e}", var.name))
 }

@@ -82,7 +82,7 @@ impl PlantPort for Remote {
             .ok_or_else(|| crate::Error::Plant("not connected to a plant".into()))?;
         let r = lock(link)
             .step((*tau).into(), period)
-            .map_err(crate::Error::Plant)?;
+            .map_err(|e| crate::Error::Plant(e.to_string()))?;
         self.state = State {
             q: Vec3::from(r.q),
             qd: Vec3::from(r.qd),
@@ -132,7 +132,8 @@ impl Links {
             timeout: Duration::from_secs_f64(shm.timeout),
         };
         quadleg_plant::ipc::node::quiet_logs();
-        self.plant = Some(Arc::new(Mutex::new(PlantLink::connect(&leg, wait)?)));
+        let link = PlantLink::connect(&leg, wait).map_err(|e| e.to_string())?;
+        self.plant = Some(Arc::new(Mutex::new(link)));
         Ok(())
     }
 
@@ -142,9 +143,10 @@ impl Links {
             return Err("not connected to a plant".into());
         };
         let mut link = lock(link);
-        link.configure(params_of(&config.leg, &config.plant))?;
-        link.reset(state.q.into(), state.qd.into(), t)?;
-        Ok(())
+        link.configure(params_of(&config.leg, &config.plant))
+            .and_then(|_| link.reset(state.q.into(), state.qd.into(), t))
+            .map(|_| ())
+            .map_err(|e| e.to_string())
     }
 
     /// Opens the telemetry publisher once; returns what the service lacks if a

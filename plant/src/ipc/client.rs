@@ -14,6 +14,7 @@ use iceoryx2::prelude::*;
 use iceoryx2::service::builder::publish_subscribe::PublishSubscribeOpenError;
 use iceoryx2::service::port_factory::publish_subscribe::PortFactory;
 
+use super::error::LinkError;
 use super::names::{LegName, Services};
 use super::node::{Role, node, service_name};
 use super::server::IDLE_SPIN;
@@ -61,44 +62,45 @@ const _: fn() = || {
     send_sync::<PlantLink>();
 };
 
-fn no_plant(leg: &LegName, service: &str) -> String {
-    format!(
-        "no plant serves leg `{leg}`: service {service} does not exist. Start one with `quadleg-plant --leg {leg}`"
-    )
-}
-
 /// Opens a publish-subscribe service that only the plant creates.
 fn open_pubsub<T: core::fmt::Debug + ZeroCopySend>(
     node: &Node<S>,
     leg: &LegName,
     name: &str,
-) -> Result<PortFactory<S, T, ()>, String> {
+) -> Result<PortFactory<S, T, ()>, LinkError> {
     match node
-        .service_builder(&service_name(name)?)
+        .service_builder(&service_name(name).map_err(LinkError::Setup)?)
         .publish_subscribe::<T>()
         .open()
     {
         Ok(f) => Ok(f),
-        Err(PublishSubscribeOpenError::DoesNotExist) => Err(no_plant(leg, name)),
-        Err(e) => Err(format!("cannot open {name}: {e:?}")),
+        Err(PublishSubscribeOpenError::DoesNotExist) => Err(LinkError::NoPlant {
+            leg: leg.clone(),
+            service: name.to_owned(),
+        }),
+        Err(e) => Err(LinkError::Setup(format!("cannot open {name}: {e:?}"))),
     }
 }
 
 impl PlantLink {
     /// Opens the leg's services, which only a plant creates: fails at once if none runs.
-    pub fn connect(leg: &LegName, wait: WaitPolicy) -> Result<Self, String> {
+    pub fn connect(leg: &LegName, wait: WaitPolicy) -> Result<Self, LinkError> {
         let names = Services::of(leg);
-        let node = node::<S>(&format!("quadleg-controller-{leg}"), Role::Guest)?;
+        let node = node::<S>(&format!("quadleg-controller-{leg}"), Role::Guest)
+            .map_err(LinkError::Setup)?;
         let request_service = open_pubsub::<PlantRequest>(&node, leg, &names.request)?;
         let response_service = open_pubsub::<PlantResponse>(&node, leg, &names.response)?;
         let open_event = |name: &str| {
-            node.service_builder(&service_name(name)?)
+            node.service_builder(&service_name(name).map_err(LinkError::Setup)?)
                 .event()
                 .open()
                 .map_err(|e| {
-                    format!("cannot open {name}: {e:?} (is the plant for leg `{leg}` running?)")
+                    LinkError::Setup(format!(
+                        "cannot open {name}: {e:?} (is the plant for leg `{leg}` running?)"
+                    ))
                 })
         };
+        let port = |what: String| LinkError::Setup(what);
         let wake_service = open_event(&names.plant_wake)?;
         let woken_service = open_event(&names.controller_wake)?;
         let link = Self {
@@ -106,19 +108,19 @@ impl PlantLink {
                 .publisher_builder()
                 .backpressure_strategy(BackpressureStrategy::DiscardData)
                 .create()
-                .map_err(|e| format!("cannot publish on {}: {e:?}", names.request))?,
+                .map_err(|e| port(format!("cannot publish on {}: {e:?}", names.request)))?,
             responses: response_service
                 .subscriber_builder()
                 .create()
-                .map_err(|e| format!("cannot subscribe to {}: {e:?}", names.response))?,
+                .map_err(|e| port(format!("cannot subscribe to {}: {e:?}", names.response)))?,
             wake_plant: wake_service
                 .notifier_builder()
                 .create()
-                .map_err(|e| format!("notifier: {e:?}"))?,
+                .map_err(|e| port(format!("notifier: {e:?}")))?,
             woken: woken_service
                 .listener_builder()
                 .create()
-                .map_err(|e| format!("listener: {e:?}"))?,
+                .map_err(|e| port(format!("listener: {e:?}")))?,
             leg: leg.clone(),
             wait,
             seq: 0,
@@ -134,7 +136,7 @@ impl PlantLink {
     }
 
     /// Sets the plant's parameters.
-    pub fn configure(&mut self, params: PlantParams) -> Result<PlantResponse, String> {
+    pub fn configure(&mut self, params: PlantParams) -> Result<PlantResponse, LinkError> {
         self.call(PlantRequest {
             kind: kind::CONFIGURE,
             params,
@@ -143,7 +145,7 @@ impl PlantLink {
     }
 
     /// Puts the leg at (q, q̇) and its clock at t.
-    pub fn reset(&mut self, q: [f64; 3], qd: [f64; 3], t: f64) -> Result<PlantResponse, String> {
+    pub fn reset(&mut self, q: [f64; 3], qd: [f64; 3], t: f64) -> Result<PlantResponse, LinkError> {
         self.call(PlantRequest {
             kind: kind::RESET,
             q,
@@ -155,7 +157,7 @@ impl PlantLink {
 
     /// Holds `tau` for `dt` seconds.
     #[inline]
-    pub fn step(&mut self, tau: [f64; 3], dt: f64) -> Result<PlantResponse, String> {
+    pub fn step(&mut self, tau: [f64; 3], dt: f64) -> Result<PlantResponse, LinkError> {
         self.call(PlantRequest {
             kind: kind::STEP,
             tau,
@@ -165,7 +167,7 @@ impl PlantLink {
     }
 
     /// One round trip: send, then wait for the response with the same sequence number.
-    fn call(&mut self, mut req: PlantRequest) -> Result<PlantResponse, String> {
+    fn call(&mut self, mut req: PlantRequest) -> Result<PlantResponse, LinkError> {
         self.seq += 1;
         req.version = LOCKSTEP_VERSION;
         req.seq = self.seq;
@@ -174,13 +176,12 @@ impl PlantLink {
         }
         let sent_at = Instant::now();
         // Zero-copy: the request is written once, into the shared segment.
-        let slot = self
-            .requests
-            .loan_uninit()
-            .map_err(|e| format!("cannot send to the plant of leg `{}`: {e:?}", self.leg))?;
-        slot.write_payload(req)
-            .send()
-            .map_err(|e| format!("cannot send to the plant of leg `{}`: {e:?}", self.leg))?;
+        let unsent = |e: &dyn core::fmt::Debug| LinkError::Send {
+            leg: self.leg.clone(),
+            detail: format!("{e:?}"),
+        };
+        let slot = self.requests.loan_uninit().map_err(|e| unsent(&e))?;
+        slot.write_payload(req).send().map_err(|e| unsent(&e))?;
         // A plant idle for long sleeps on its wake-up event.
         let plant_may_sleep = self
             .last_request
@@ -194,23 +195,21 @@ impl PlantLink {
             let _ = self.woken.try_wait(|_| {});
         }
         if response.status != status::OK {
-            return Err(format!(
-                "the plant of leg `{}` refused request {} (kind {}): {}",
-                self.leg,
-                req.seq,
-                req.kind,
-                status::name(response.status)
-            ));
+            return Err(LinkError::Refused {
+                leg: self.leg.clone(),
+                seq: req.seq,
+                kind: req.kind,
+                status: response.status,
+            });
         }
         Ok(response)
     }
 
-    fn take(&self, seq: u64) -> Result<Option<PlantResponse>, String> {
-        while let Some(sample) = self
-            .responses
-            .receive()
-            .map_err(|e| format!("cannot receive from the plant of leg `{}`: {e:?}", self.leg))?
-        {
+    fn take(&self, seq: u64) -> Result<Option<PlantResponse>, LinkError> {
+        while let Some(sample) = self.responses.receive().map_err(|e| LinkError::Receive {
+            leg: self.leg.clone(),
+            detail: format!("{e:?}"),
+        })? {
             if sample.seq == seq {
                 return Ok(Some(*sample));
             }
@@ -219,7 +218,7 @@ impl PlantLink {
         Ok(None)
     }
 
-    fn wait_for(&mut self, seq: u64, sent_at: Instant) -> Result<PlantResponse, String> {
+    fn wait_for(&mut self, seq: u64, sent_at: Instant) -> Result<PlantResponse, LinkError> {
         let spin_until = sent_at + self.wait.spin;
         let deadline = sent_at + self.wait.timeout;
         let mut polls = 0u32;
@@ -243,10 +242,11 @@ impl PlantLink {
             }
             let now = Instant::now();
             if now >= deadline {
-                return Err(format!(
-                    "no response from the plant of leg `{}` within {:?} (request {seq}): is quadleg-plant still running?",
-                    self.leg, self.wait.timeout
-                ));
+                return Err(LinkError::Timeout {
+                    leg: self.leg.clone(),
+                    timeout: self.wait.timeout,
+                    seq,
+                });
             }
             // Wake on the plant's notification, or re-check after at most 1 ms
             // (this request may have gone out without the notify flag).

@@ -9,6 +9,7 @@
 //! message's version constant and its type name's `.vN` together.
 
 pub mod client;
+pub mod error;
 pub mod joint_command;
 pub mod joint_state;
 pub mod layout;
