@@ -17,6 +17,7 @@ use zenoh::qos::CongestionControl;
 use zenoh::query::Queryable;
 use zenoh::{Session, Wait};
 
+use crate::error::BridgeError;
 use crate::tap::Taps;
 use crate::wire::{self, RECORD, SCHEMA};
 
@@ -64,8 +65,8 @@ fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
 }
 
 impl BridgedLeg {
-    pub fn new(node: &Node<S>, session: &Session, leg: LegName) -> Result<Self, String> {
-        let service = open_service(node, &leg)?;
+    pub fn new(node: &Node<S>, session: &Session, leg: LegName) -> Result<Self, BridgeError> {
+        let service = open_service(node, &leg).map_err(BridgeError::Ipc)?;
         if let Some(note) = shortfall(&leg, &service) {
             eprintln!("quadleg-bridge: {note}");
         }
@@ -73,7 +74,19 @@ impl BridgedLeg {
             .subscriber_builder()
             .buffer_size(subscriber_buffer(&service))
             .create()
-            .map_err(|e| format!("cannot subscribe to the telemetry of leg `{leg}`: {e:?}"))?;
+            .map_err(|e| {
+                BridgeError::Ipc(format!(
+                    "cannot subscribe to the telemetry of leg `{leg}`: {e:?}"
+                ))
+            })?;
+        let zenoh = |what: &'static str| {
+            let leg = leg.clone();
+            move |e: zenoh::Error| BridgeError::Zenoh {
+                leg,
+                what,
+                detail: e.to_string(),
+            }
+        };
         let keys = Services::of(&leg).zenoh_keys(&leg);
         let key = keys.telemetry.clone();
         let publisher = session
@@ -82,12 +95,12 @@ impl BridgedLeg {
             .express(true)
             .encoding(Encoding::APPLICATION_OCTET_STREAM.with_schema(SCHEMA))
             .wait()
-            .map_err(|e| format!("cannot declare zenoh publisher {key}: {e}"))?;
+            .map_err(zenoh("cannot declare the zenoh publisher"))?;
         let token = session
             .liveliness()
             .declare_token(keys.alive)
             .wait()
-            .map_err(|e| format!("cannot declare liveliness of leg `{leg}`: {e}"))?;
+            .map_err(zenoh("cannot declare the liveliness token"))?;
         let counters = Arc::new(Mutex::new(Counters::default()));
         let status = {
             let counters = Arc::clone(&counters);
@@ -110,7 +123,7 @@ impl BridgedLeg {
                         .wait();
                 })
                 .wait()
-                .map_err(|e| format!("cannot declare the status queryable of leg `{leg}`: {e}"))?
+                .map_err(zenoh("cannot declare the status queryable"))?
         };
         Ok(Self {
             name: Arc::from(leg.as_str()),
@@ -130,12 +143,15 @@ impl BridgedLeg {
 
     /// Forwards every pending sample, and offers it to the taps (which never
     /// block); returns how many were received.
-    pub fn pump(&mut self, rate: &Rate, taps: &mut Taps) -> Result<usize, String> {
+    pub fn pump(&mut self, rate: &Rate, taps: &mut Taps) -> Result<usize, BridgeError> {
         let mut n = 0;
         while let Some(sample) = self
             .subscriber
             .receive()
-            .map_err(|e| format!("telemetry of leg `{}`: {e:?}", self.leg))?
+            .map_err(|e| BridgeError::Receive {
+                leg: self.leg.clone(),
+                detail: format!("{e:?}"),
+            })?
         {
             let t = *sample;
             drop(sample);
@@ -173,14 +189,18 @@ impl BridgedLeg {
         Ok(n)
     }
 
-    fn flush(&mut self) -> Result<(), String> {
+    fn flush(&mut self) -> Result<(), BridgeError> {
         let records = (self.batch.len() / RECORD) as u64;
         let payload = std::mem::take(&mut self.batch);
         // Congestion control Drop: a slow zenoh subscriber loses messages, the bridge never waits.
         self.publisher
             .put(payload)
             .wait()
-            .map_err(|e| format!("zenoh put for leg `{}`: {e}", self.leg))?;
+            .map_err(|e| BridgeError::Zenoh {
+                leg: self.leg.clone(),
+                what: "zenoh put",
+                detail: e.to_string(),
+            })?;
         lock(&self.counters).published += records;
         Ok(())
     }

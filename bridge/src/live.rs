@@ -15,6 +15,7 @@ use quadleg_ros2::schema::{self, MESSAGE_ENCODING, MessageType, SCHEMA_ENCODING}
 use quadleg_ros2::topics::{self, LegTopics};
 use quadleg_ros2::{Encoder, Topic};
 
+use crate::error::BridgeError;
 use crate::tap::{Item, Outcome, Tap, drain};
 
 /// Where `--foxglove` serves without an address.
@@ -59,7 +60,7 @@ impl ServerListener for Latch {
 
 /// Starts the server on `addr` (its bound address is returned, port 0 chooses
 /// one) and the tap that logs every sample to it.
-pub fn start(addr: SocketAddr, prefix_frames: bool) -> Result<(Tap, SocketAddr), String> {
+pub fn start(addr: SocketAddr, prefix_frames: bool) -> Result<(Tap, SocketAddr), BridgeError> {
     let latch = Arc::new(Latch {
         robot_description: OnceLock::new(),
     });
@@ -81,13 +82,13 @@ pub fn start(addr: SocketAddr, prefix_frames: bool) -> Result<(Tap, SocketAddr),
     // Not inside a tokio runtime: the SDK starts its own.
     let handle = server
         .start_blocking()
-        .map_err(|e| format!("cannot serve Foxglove on {addr}: {e}"))?;
+        .map_err(|e| BridgeError::Tap(format!("cannot serve Foxglove on {addr}: {e}")))?;
     let bound = SocketAddr::new(addr.ip(), handle.port());
-    let rd = channel(topics::ROBOT_DESCRIPTION, &schema::STRING)?;
+    let rd = channel(topics::ROBOT_DESCRIPTION, &schema::STRING).map_err(BridgeError::Tap)?;
     let _ = latch
         .robot_description
         .set((rd, quadleg_ros2::sample::string_message(quadleg_ros2::URDF)));
-    let tf = channel(topics::TF, &schema::TF_MESSAGE)?;
+    let tf = channel(topics::TF, &schema::TF_MESSAGE).map_err(BridgeError::Tap)?;
     let tap = Tap::spawn("live view", QUEUE, move |rx| {
         let outcome = serve(rx, &tf, prefix_frames);
         let _ = handle.stop();

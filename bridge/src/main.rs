@@ -3,6 +3,7 @@
 //! queryable and liveliness per leg. It can also record every sample into a ROS 2
 //! bag (`--record`) and serve the Foxglove live view (`--foxglove`).
 
+mod error;
 mod leg;
 mod live;
 mod record;
@@ -27,6 +28,7 @@ use quadleg_plant::ipc::names::{LegName, Services};
 use quadleg_plant::ipc::node;
 use zenoh::Wait;
 
+use error::BridgeError;
 use leg::{BridgedLeg, Rate};
 use quadleg_plant::ipc::telemetry::{open_wake, wake};
 use tap::Taps;
@@ -89,7 +91,7 @@ fn main() -> ExitCode {
 }
 
 /// The legs whose telemetry service exists with the contract's payload type.
-fn discover(config: &Config) -> Result<Vec<LegName>, String> {
+fn discover(config: &Config) -> Result<Vec<LegName>, BridgeError> {
     let mut legs = Vec::new();
     ipc::Service::list(config, |service| {
         let details = &service.static_details;
@@ -106,11 +108,11 @@ fn discover(config: &Config) -> Result<Vec<LegName>, String> {
         }
         CallbackProgression::Continue
     })
-    .map_err(|e| format!("cannot list iceoryx2 services: {e:?}"))?;
+    .map_err(|e| BridgeError::Ipc(format!("cannot list iceoryx2 services: {e:?}")))?;
     Ok(legs)
 }
 
-fn run(cli: &Cli) -> Result<(), String> {
+fn run(cli: &Cli) -> Result<(), BridgeError> {
     node::quiet_logs();
     let zconfig = match &cli.config {
         Some(path) => settings::from_file(path)?,
@@ -118,16 +120,21 @@ fn run(cli: &Cli) -> Result<(), String> {
     };
     let session = zenoh::open(zconfig)
         .wait()
-        .map_err(|e| format!("cannot open the zenoh session: {e}"))?;
+        .map_err(|e| BridgeError::Session(e.to_string()))?;
     let stop = Arc::new(AtomicBool::new(false));
     for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
-        signal_hook::flag::register(signal, Arc::clone(&stop))
-            .map_err(|e| format!("signal {signal}: {e}"))?;
+        signal_hook::flag::register(signal, Arc::clone(&stop)).map_err(|e| {
+            BridgeError::Signal {
+                signal,
+                detail: e.to_string(),
+            }
+        })?;
     }
     let node = node::node::<ipc::Service>(
         &format!("quadleg-bridge-{}", std::process::id()),
         node::Role::Owner,
-    )?;
+    )
+    .map_err(BridgeError::Ipc)?;
     let rate = Rate {
         decimate: cli.decimate,
         batch: cli.batch as usize,
@@ -136,10 +143,15 @@ fn run(cli: &Cli) -> Result<(), String> {
     };
     // Publishers notify this event when they publish (SAMPLES) and when they start
     // (ANNOUNCED): the bridge sleeps on it instead of polling.
-    let wake = open_wake(&node)?
+    let wake = open_wake(&node)
+        .map_err(BridgeError::Ipc)?
         .listener_builder()
         .create()
-        .map_err(|e| format!("cannot listen on the telemetry wake-up event: {e:?}"))?;
+        .map_err(|e| {
+            BridgeError::Ipc(format!(
+                "cannot listen on the telemetry wake-up event: {e:?}"
+            ))
+        })?;
     // The taps, started before the loop so that a bad path or a busy port fails now.
     let mut taps = Taps::default();
     let mut started = Vec::new();
@@ -176,7 +188,7 @@ fn run(cli: &Cli) -> Result<(), String> {
             Ok(_) => {}
             // SIGINT or SIGTERM arrived while asleep: the stop flag is set.
             Err(ListenerWaitError::InterruptSignal) => continue,
-            Err(e) => return Err(format!("telemetry wake-up event: {e:?}")),
+            Err(e) => return Err(BridgeError::Ipc(format!("telemetry wake-up event: {e:?}"))),
         }
         if announced || last_discovery.elapsed() >= RESCAN {
             last_discovery = Instant::now();

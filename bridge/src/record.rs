@@ -9,6 +9,7 @@ use std::time::Duration;
 
 use quadleg_ros2::{Options, Recorder};
 
+use crate::error::BridgeError;
 use crate::tap::{Item, Outcome, Tap, drain, unix_time_ns};
 
 /// Samples the recording may fall behind by before it loses any: 32 s of one
@@ -22,8 +23,10 @@ type FileRecorder = Recorder<BufWriter<File>>;
 
 /// Opens `path` and starts the file now, so that a bad path or a full disk fails
 /// before the bridge starts, and starts the tap that writes it.
-pub fn start(path: &Path, prefix_frames: bool) -> Result<Tap, String> {
-    let cannot = |e: &dyn std::fmt::Display| format!("cannot record to {}: {e}", path.display());
+pub fn start(path: &Path, prefix_frames: bool) -> Result<Tap, BridgeError> {
+    let cannot = |e: &dyn std::fmt::Display| {
+        BridgeError::Tap(format!("cannot record to {}: {e}", path.display()))
+    };
     let file = File::create(path).map_err(|e| cannot(&e))?;
     let options = Options {
         library: concat!("quadleg-bridge ", env!("CARGO_PKG_VERSION")),
@@ -87,4 +90,18 @@ fn write(rx: Receiver<Item>, mut recorder: FileRecorder, path: &Path) -> Outcome
         "recorded {samples} samples ({messages} messages) to {}",
         path.display()
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_path_that_cannot_be_written_is_refused_before_the_bridge_starts() {
+        let e = start(Path::new("/nonexistent-quadleg-dir/run.mcap"), false).err();
+        assert!(
+            matches!(&e, Some(BridgeError::Tap(m)) if m.contains("cannot record to")),
+            "{e:?}"
+        );
+    }
 }

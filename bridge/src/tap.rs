@@ -9,6 +9,7 @@ use std::sync::mpsc::{Receiver, SyncSender, TrySendError, sync_channel};
 use std::thread::JoinHandle;
 use std::time::{Duration, SystemTime, UNIX_EPOCH};
 
+use crate::error::BridgeError;
 use quadleg_plant::ipc::Telemetry;
 use quadleg_ros2::LegSample;
 
@@ -40,12 +41,12 @@ impl Tap {
         name: &'static str,
         capacity: usize,
         work: impl FnOnce(Receiver<Item>) -> Outcome + Send + 'static,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, BridgeError> {
         let (tx, rx) = sync_channel(capacity);
         let worker = std::thread::Builder::new()
             .name(format!("quadleg-{name}"))
             .spawn(move || work(rx))
-            .map_err(|e| format!("cannot start the {name} thread: {e}"))?;
+            .map_err(|e| BridgeError::Tap(format!("cannot start the {name} thread: {e}")))?;
         Ok(Self {
             name,
             tx,
@@ -127,7 +128,7 @@ impl Taps {
     }
 
     /// Closes every tap; an error if any failed.
-    pub fn close(self) -> Result<(), String> {
+    pub fn close(self) -> Result<(), BridgeError> {
         let mut failed = Vec::new();
         for tap in self.0 {
             let name = tap.name;
@@ -141,7 +142,10 @@ impl Taps {
         }
         match failed.as_slice() {
             [] => Ok(()),
-            names => Err(format!("the {} failed", names.join(" and "))),
+            names => Err(BridgeError::Tap(format!(
+                "the {} failed",
+                names.join(" and ")
+            ))),
         }
     }
 }
