@@ -112,8 +112,10 @@ pub unsafe fn text(p: FmiString) -> String {
 
 /// The C signatures of the FMI 2.0 functions (fmi2FunctionTypes.h' `…TYPE`
 /// typedefs), for hosts that load an FMU's binary: each name is the function's
-/// without `fmi2`. Statuses are `c_int` here, not [`Status`], so that a
-/// misbehaving FMU's out-of-range status is no undefined behaviour in the host.
+/// without `fmi2`. A host uses the default status type `S = c_int`, not
+/// [`Status`], so that a misbehaving FMU's out-of-range status is no undefined
+/// behaviour in the host; `export_fmi2!` checks every export against its type
+/// with `S = Status` at compile time, so the two sides cannot drift apart.
 pub mod types {
     use std::ffi::c_int;
 
@@ -132,29 +134,29 @@ pub mod types {
         Boolean,
     ) -> Component;
     pub type FreeInstance = unsafe extern "C" fn(Component);
-    pub type SetupExperiment =
-        unsafe extern "C" fn(Component, Boolean, Real, Real, Boolean, Real) -> c_int;
+    pub type SetupExperiment<S = c_int> =
+        unsafe extern "C" fn(Component, Boolean, Real, Real, Boolean, Real) -> S;
     /// EnterInitializationMode, ExitInitializationMode, Terminate, Reset.
-    pub type Plain = unsafe extern "C" fn(Component) -> c_int;
-    pub type GetReal =
-        unsafe extern "C" fn(Component, *const ValueReference, usize, *mut Real) -> c_int;
-    pub type GetInteger =
-        unsafe extern "C" fn(Component, *const ValueReference, usize, *mut Integer) -> c_int;
-    pub type SetReal =
-        unsafe extern "C" fn(Component, *const ValueReference, usize, *const Real) -> c_int;
+    pub type Plain<S = c_int> = unsafe extern "C" fn(Component) -> S;
+    pub type GetReal<S = c_int> =
+        unsafe extern "C" fn(Component, *const ValueReference, usize, *mut Real) -> S;
+    pub type GetInteger<S = c_int> =
+        unsafe extern "C" fn(Component, *const ValueReference, usize, *mut Integer) -> S;
+    pub type SetReal<S = c_int> =
+        unsafe extern "C" fn(Component, *const ValueReference, usize, *const Real) -> S;
     /// SetInteger and SetBoolean (fmi2Boolean is an int).
-    pub type SetInteger =
-        unsafe extern "C" fn(Component, *const ValueReference, usize, *const Integer) -> c_int;
-    pub type SetString =
-        unsafe extern "C" fn(Component, *const ValueReference, usize, *const FmiString) -> c_int;
-    pub type DoStep = unsafe extern "C" fn(Component, Real, Real, Boolean) -> c_int;
-    pub type GetFmuState = unsafe extern "C" fn(Component, *mut FmuState) -> c_int;
-    pub type SetFmuState = unsafe extern "C" fn(Component, FmuState) -> c_int;
-    pub type FreeFmuState = unsafe extern "C" fn(Component, *mut FmuState) -> c_int;
-    pub type SerializedFmuStateSize =
-        unsafe extern "C" fn(Component, FmuState, *mut usize) -> c_int;
-    pub type SerializeFmuState =
-        unsafe extern "C" fn(Component, FmuState, *mut Byte, usize) -> c_int;
-    pub type DeSerializeFmuState =
-        unsafe extern "C" fn(Component, *const Byte, usize, *mut FmuState) -> c_int;
+    pub type SetInteger<S = c_int> =
+        unsafe extern "C" fn(Component, *const ValueReference, usize, *const Integer) -> S;
+    pub type SetString<S = c_int> =
+        unsafe extern "C" fn(Component, *const ValueReference, usize, *const FmiString) -> S;
+    pub type DoStep<S = c_int> = unsafe extern "C" fn(Component, Real, Real, Boolean) -> S;
+    pub type GetFmuState<S = c_int> = unsafe extern "C" fn(Component, *mut FmuState) -> S;
+    pub type SetFmuState<S = c_int> = unsafe extern "C" fn(Component, FmuState) -> S;
+    pub type FreeFmuState<S = c_int> = unsafe extern "C" fn(Component, *mut FmuState) -> S;
+    pub type SerializedFmuStateSize<S = c_int> =
+        unsafe extern "C" fn(Component, FmuState, *mut usize) -> S;
+    pub type SerializeFmuState<S = c_int> =
+        unsafe extern "C" fn(Component, FmuState, *mut Byte, usize) -> S;
+    pub type DeSerializeFmuState<S = c_int> =
+        unsafe extern "C" fn(Component, *const Byte, usize, *mut FmuState) -> S;
 }
