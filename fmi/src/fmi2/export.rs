@@ -305,8 +305,8 @@ macro_rules! export_fmi2 {
                 api::status_query::<$m>(c, &f::GET_STRING_STATUS, kind, |_| None)
             }
 
-            // Each export has the C type a host calls it through: a change to
-            // either that breaks the ABI fails to compile here.
+            // Each export that has a type in `ffi::types` (22 of the 34) is
+            // that type: a change to either that breaks the ABI fails here.
             const _: () = {
                 use $crate::fmi2::ffi::types as t;
                 let _: t::Instantiate = fmi2Instantiate;

@@ -114,8 +114,9 @@ pub unsafe fn text(p: FmiString) -> String {
 /// typedefs), for hosts that load an FMU's binary: each name is the function's
 /// without `fmi2`. A host uses the default status type `S = c_int`, not
 /// [`Status`], so that a misbehaving FMU's out-of-range status is no undefined
-/// behaviour in the host; `export_fmi2!` checks every export against its type
-/// with `S = Status` at compile time, so the two sides cannot drift apart.
+/// behaviour in the host; `export_fmi2!` checks each export that has a type
+/// here (22 of its 34) against it with `S = Status` at compile time, so the two
+/// sides cannot drift apart.
 pub mod types {
     use std::ffi::c_int;
 
