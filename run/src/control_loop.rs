@@ -32,7 +32,9 @@ pub struct Schedule {
     pub deadline_ns: u64,
     /// Wake this long before the period starts and spin for the state.
     pub spin_ns: u64,
-    /// A leg whose plant sends nothing for this long stops the run.
+    /// A leg whose plant sends nothing for this long stops the run: as given
+    /// (for the message), and in ns (for the check each period).
+    pub timeout_s: f64,
     pub timeout_ns: u64,
     /// The last period: at t_f, or at `--duration`.
     pub last_k: u64,
@@ -59,6 +61,7 @@ impl Schedule {
             period_ns: clock.period_ns,
             deadline_ns: clock.deadline_ns,
             spin_ns,
+            timeout_s: cli.plant_timeout,
             timeout_ns: (cli.plant_timeout.max(0.0) * 1e9) as u64,
             last_k: (duration / period).round() as u64,
             wake: cli.wake,
@@ -80,6 +83,8 @@ pub struct ControlLoop<'l, 'a> {
     last_fresh: Vec<u64>,
     /// The legs that reached their last period.
     done: Vec<bool>,
+    /// This period's doSteps, all legs: recorded with the tick it belongs to.
+    compute_ns: u64,
 }
 
 impl<'l, 'a> ControlLoop<'l, 'a> {
@@ -110,6 +115,7 @@ impl<'l, 'a> ControlLoop<'l, 'a> {
             traced,
             last_fresh: vec![monotonic_ns(); n],
             done: vec![false; n],
+            compute_ns: 0,
         }
     }
 
@@ -208,9 +214,7 @@ impl<'l, 'a> ControlLoop<'l, 'a> {
             }
             *command = Some(tau);
         }
-        if states.iter().any(Option::is_some) {
-            self.stats.compute.record(compute);
-        }
+        self.compute_ns = compute;
         Ok(commands)
     }
 
@@ -256,6 +260,7 @@ impl<'l, 'a> ControlLoop<'l, 'a> {
     fn advance(&mut self, states: &PerLeg<JointState>) {
         match states.iter().flatten().next() {
             Some(s) => {
+                self.stats.compute.record(self.compute_ns);
                 self.stats.ticks += 1;
                 self.next_start = s.period_start_ns + self.schedule.period_ns;
             }
@@ -272,7 +277,7 @@ impl<'l, 'a> ControlLoop<'l, 'a> {
         match stalled {
             Some(i) => Err(RunError::PlantStalled {
                 leg: self.legs[i].name.clone(),
-                timeout_s: self.schedule.timeout_ns as f64 * 1e-9,
+                timeout_s: self.schedule.timeout_s,
             }),
             None => Ok(()),
         }

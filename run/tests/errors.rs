@@ -21,6 +21,13 @@ fn packaged_fmu() -> String {
         .to_string()
 }
 
+/// A real-time plant serving `leg`, with `args` beside `--real-time`.
+fn plant(leg: &str, args: &[&str]) -> PlantProcess {
+    let mut all = vec!["--real-time"];
+    all.extend_from_slice(args);
+    PlantProcess::start_with(&sibling_binary("quadleg-plant"), &[leg], &all).unwrap()
+}
+
 /// The runner's refusal of `args`, with the packaged FMU unless they name one.
 fn run(args: &[&str]) -> RunError {
     let fmu = packaged_fmu();
@@ -92,12 +99,7 @@ fn no_plant_is_told_apart_from_a_plant_on_another_period() {
     );
 
     let leg = unique_leg("period");
-    let _plant = PlantProcess::start_with(
-        &sibling_binary("quadleg-plant"),
-        &[&leg],
-        &["--real-time", "--period", "0.002"],
-    )
-    .unwrap();
+    let _plant = plant(&leg, &["--period", "0.002"]);
     let e = run(&["--leg", &leg]);
     assert!(
         matches!(e, RunError::PeriodMismatch { plant_s, fmu_s, .. } if plant_s == 0.002 && fmu_s == 1e-3),
@@ -108,9 +110,7 @@ fn no_plant_is_told_apart_from_a_plant_on_another_period() {
 #[test]
 fn a_schedule_the_loop_cannot_keep_is_refused_before_the_first_command() {
     let leg = unique_leg("schedule");
-    let _plant =
-        PlantProcess::start_with(&sibling_binary("quadleg-plant"), &[&leg], &["--real-time"])
-            .unwrap();
+    let _plant = plant(&leg, &[]);
     let e = run(&["--leg", &leg, "--duration=-1"]);
     assert!(matches!(e, RunError::Duration(d) if d == -1.0), "{e}");
     // The plant still waits for its first command, so the same one serves again.
@@ -130,9 +130,7 @@ fn a_schedule_the_loop_cannot_keep_is_refused_before_the_first_command() {
 #[test]
 fn a_value_the_fmu_refuses_names_the_leg_the_variable_and_the_call() {
     let leg = unique_leg("refused");
-    let _plant =
-        PlantProcess::start_with(&sibling_binary("quadleg-plant"), &[&leg], &["--real-time"])
-            .unwrap();
+    let _plant = plant(&leg, &[]);
     let e = run(&["--leg", &leg, "--set", "control_period=-1"]);
     let RunError::StartValue {
         leg: l,
