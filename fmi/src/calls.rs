@@ -611,3 +611,106 @@ pub mod state {
         })
     }
 }
+
+/// The six FMU-state functions of one standard, written once: each standard's
+/// `api` module calls this with its C types and function table, beside its own
+/// `state_format::<M>()` (the magic and token that mark its states). The calls
+/// themselves are [`state`]'s, shared by both standards.
+macro_rules! fmu_state_api {
+    (
+        instance: $instance:ty,
+        state: $state:ty,
+        byte: $byte:ty,
+        status: $status:ty,
+        host: $host:ty,
+        c_state: $c_state:literal,
+        get: $get:expr,
+        set: $set:expr,
+        free: $free:expr,
+        size: $size:expr,
+        serialize: $serialize:expr,
+        deserialize: $deserialize:expr $(,)?
+    ) => {
+        /// # Safety
+        #[doc = concat!("`state` must be NULL or point at one ", $c_state, ".")]
+        pub unsafe fn get_fmu_state<M: Model>(c: $instance, state: *mut $state) -> $status {
+            // SAFETY: as the caller promises.
+            unsafe { $crate::calls::state::get::<M, $host>(c, &$get, &state_format::<M>(), state) }
+                .into()
+        }
+
+        pub fn set_fmu_state<M: Model>(c: $instance, state: $state) -> $status {
+            $crate::calls::state::set::<M, $host>(c, &$set, &state_format::<M>(), state).into()
+        }
+
+        /// # Safety
+        #[doc = concat!("`state` must be NULL or point at one ", $c_state, ".")]
+        pub unsafe fn free_fmu_state<M: Model>(c: $instance, state: *mut $state) -> $status {
+            // SAFETY: as the caller promises.
+            unsafe {
+                $crate::calls::state::free::<M, $host>(c, &$free, &state_format::<M>(), state)
+            }
+            .into()
+        }
+
+        /// # Safety
+        /// `size` must be NULL or point at one size_t.
+        pub unsafe fn serialized_fmu_state_size<M: Model>(
+            c: $instance,
+            state: $state,
+            size: *mut usize,
+        ) -> $status {
+            let format = state_format::<M>();
+            // SAFETY: as the caller promises.
+            unsafe { $crate::calls::state::size::<M, $host>(c, &$size, &format, state, size) }
+                .into()
+        }
+
+        /// # Safety
+        /// `out` must point at `size` writable bytes.
+        pub unsafe fn serialize_fmu_state<M: Model>(
+            c: $instance,
+            state: $state,
+            out: *mut $byte,
+            size: usize,
+        ) -> $status {
+            let format = state_format::<M>();
+            // SAFETY: as the caller promises.
+            unsafe {
+                $crate::calls::state::serialize::<M, $host>(
+                    c,
+                    &$serialize,
+                    &format,
+                    state,
+                    out.cast(),
+                    size,
+                )
+            }
+            .into()
+        }
+
+        /// # Safety
+        #[doc = concat!("`bytes` must point at `size` bytes; `state` at one ", $c_state, ".")]
+        pub unsafe fn deserialize_fmu_state<M: Model>(
+            c: $instance,
+            bytes: *const $byte,
+            size: usize,
+            state: *mut $state,
+        ) -> $status {
+            let format = state_format::<M>();
+            // SAFETY: as the caller promises.
+            unsafe {
+                $crate::calls::state::deserialize::<M, $host>(
+                    c,
+                    &$deserialize,
+                    &format,
+                    bytes.cast(),
+                    size,
+                    state,
+                )
+            }
+            .into()
+        }
+    };
+}
+pub(crate) use fmu_state_api;

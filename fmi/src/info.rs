@@ -299,21 +299,6 @@ impl<M> ModelInfo<M> {
     }
 }
 
-impl<M: Model> ModelInfo<M> {
-    /// The FMI 2.0 GUID: a name-based (v5) UUID of the FMI 2.0 description's XML
-    /// with the GUID left out, so it changes whenever the description does. The
-    /// FMI 3.0 instantiation token is made the same way, by its layer.
-    pub fn guid(&self) -> &str {
-        crate::fmi2::guid(self)
-    }
-
-    /// The FMI 2.0 `modelDescription.xml`; [`crate::fmi3::model_description`] writes
-    /// the FMI 3.0 one.
-    pub fn xml(&self) -> String {
-        crate::fmi2::xml::write(self)
-    }
-}
-
 /// Groups consecutive array elements, checking that each array is declared whole,
 /// in order, with alike elements, and that no two groups share a name.
 fn groups<M>(variables: &[Variable<M>]) -> Vec<Group> {

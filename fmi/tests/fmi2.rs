@@ -3,6 +3,7 @@
 
 mod toy;
 
+use quadleg_fmi::fmi2::Describe as _;
 use std::ffi::{CStr, CString, c_char};
 use std::sync::Mutex;
 

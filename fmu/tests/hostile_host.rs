@@ -7,6 +7,7 @@
 //! `cargo xtask fuzz N` runs more). A failing seed is printed with the command that
 //! replays it.
 
+use quadleg_fmi::fmi2::Describe as _;
 use std::ffi::{CStr, CString, c_char, c_void};
 use std::time::{Duration, Instant};
 

@@ -2,6 +2,7 @@
 //! FMU through the exported `fmi2*` symbols, exactly as a C master would, instead
 //! of calling the model directly.
 
+use quadleg_fmi::fmi2::Describe as _;
 use std::ffi::{CStr, CString, c_void};
 
 use quadleg::model::LegController;

@@ -3,6 +3,7 @@
 //! function unpacks its C arguments and hands the work to [`crate::calls`] and
 //! [`crate::values`], which the FMI 3.0 layer shares.
 
+use super::Describe as _;
 use std::ffi::{c_char, c_int};
 
 use super::Host;
@@ -336,67 +337,19 @@ fn state_format<M: Model>() -> StateFormat<'static> {
     }
 }
 
-/// # Safety
-/// `state` must be NULL or point at one fmi2FMUstate.
-pub unsafe fn get_fmu_state<M: Model>(c: Component, state: *mut FmuState) -> Status {
-    // SAFETY: as the caller promises.
-    unsafe { calls::state::get::<M, Host>(c, &f::GET_FMU_STATE, &state_format::<M>(), state) }
-        .into()
-}
-
-pub fn set_fmu_state<M: Model>(c: Component, state: FmuState) -> Status {
-    calls::state::set::<M, Host>(c, &f::SET_FMU_STATE, &state_format::<M>(), state).into()
-}
-
-/// # Safety
-/// `state` must be NULL or point at one fmi2FMUstate.
-pub unsafe fn free_fmu_state<M: Model>(c: Component, state: *mut FmuState) -> Status {
-    // SAFETY: as the caller promises.
-    unsafe { calls::state::free::<M, Host>(c, &f::FREE_FMU_STATE, &state_format::<M>(), state) }
-        .into()
-}
-
-/// # Safety
-/// `size` must be NULL or point at one size_t.
-pub unsafe fn serialized_fmu_state_size<M: Model>(
-    c: Component,
+calls::fmu_state_api! {
+    instance: Component,
     state: FmuState,
-    size: *mut usize,
-) -> Status {
-    let format = state_format::<M>();
-    // SAFETY: as the caller promises.
-    unsafe { calls::state::size::<M, Host>(c, &f::SERIALIZED_FMU_STATE_SIZE, &format, state, size) }
-        .into()
-}
-
-/// # Safety
-/// `out` must point at `size` writable bytes.
-pub unsafe fn serialize_fmu_state<M: Model>(
-    c: Component,
-    state: FmuState,
-    out: *mut Byte,
-    size: usize,
-) -> Status {
-    let format = state_format::<M>();
-    let function = &f::SERIALIZE_FMU_STATE;
-    // SAFETY: as the caller promises.
-    unsafe { calls::state::serialize::<M, Host>(c, function, &format, state, out.cast(), size) }
-        .into()
-}
-
-/// # Safety
-/// `bytes` must point at `size` bytes; `state` at one fmi2FMUstate.
-pub unsafe fn deserialize_fmu_state<M: Model>(
-    c: Component,
-    bytes: *const Byte,
-    size: usize,
-    state: *mut FmuState,
-) -> Status {
-    let format = state_format::<M>();
-    let function = &f::DE_SERIALIZE_FMU_STATE;
-    // SAFETY: as the caller promises.
-    unsafe { calls::state::deserialize::<M, Host>(c, function, &format, bytes.cast(), size, state) }
-        .into()
+    byte: Byte,
+    status: Status,
+    host: Host,
+    c_state: "fmi2FMUstate",
+    get: f::GET_FMU_STATE,
+    set: f::SET_FMU_STATE,
+    free: f::FREE_FMU_STATE,
+    size: f::SERIALIZED_FMU_STATE_SIZE,
+    serialize: f::SERIALIZE_FMU_STATE,
+    deserialize: f::DE_SERIALIZE_FMU_STATE,
 }
 
 /// A function whose capability the layer declares absent: log why, return fmi2Error.

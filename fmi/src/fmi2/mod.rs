@@ -130,6 +130,29 @@ pub fn guid<M: Model>(info: &ModelInfo<M>) -> &str {
     guid_in(info, Dialect::Standard)
 }
 
+/// The FMI 2.0 view of a model's description. A trait of this module rather
+/// than methods of [`ModelInfo`], so that the standard-free part of the crate
+/// never calls into a standard's.
+pub trait Describe {
+    /// The FMI 2.0 GUID: a name-based (v5) UUID of the FMI 2.0 description's
+    /// XML with the GUID left out, so it changes whenever the description does.
+    /// The FMI 3.0 instantiation token is made the same way, by its layer.
+    fn guid(&self) -> &str;
+    /// The FMI 2.0 `modelDescription.xml`; [`crate::fmi3::model_description`]
+    /// writes the FMI 3.0 one.
+    fn xml(&self) -> String;
+}
+
+impl<M: Model> Describe for ModelInfo<M> {
+    fn guid(&self) -> &str {
+        guid(self)
+    }
+
+    fn xml(&self) -> String {
+        xml::write(self)
+    }
+}
+
 /// The GUIDs fmi2Instantiate accepts: one per dialect, since both describe this
 /// one binary (every enumeration is set with fmi2SetInteger either way).
 pub fn accepted_guids<M: Model>(info: &ModelInfo<M>) -> [&str; 2] {

@@ -609,6 +609,32 @@ macro_rules! export_fmi3 {
             ) -> Status {
                 api::unsupported::<$m>(c, &f::ACTIVATE_MODEL_PARTITION, why::SCHEDULED_EXECUTION)
             }
+
+            // Each export that has a type in `ffi::types` is that type (the
+            // typed getters and setters are checked where they are written): a
+            // change to either that breaks the ABI fails here.
+            const _: () = {
+                use $crate::fmi3::ffi::types as t;
+                let _: t::GetVersion = fmi3GetVersion;
+                let _: t::SetDebugLogging<Status> = fmi3SetDebugLogging;
+                let _: t::InstantiateCoSimulation = fmi3InstantiateCoSimulation;
+                let _: t::FreeInstance = fmi3FreeInstance;
+                let _: t::EnterInitializationMode<Status> = fmi3EnterInitializationMode;
+                let _: t::Plain<Status> = fmi3ExitInitializationMode;
+                let _: t::Plain<Status> = fmi3EnterEventMode;
+                let _: t::Plain<Status> = fmi3EnterStepMode;
+                let _: t::Plain<Status> = fmi3Terminate;
+                let _: t::Plain<Status> = fmi3Reset;
+                let _: t::SetValues<FmiString, Status> = fmi3SetString;
+                let _: t::GetValues<FmiString, Status> = fmi3GetString;
+                let _: t::DoStep<Status> = fmi3DoStep;
+                let _: t::GetFmuState<Status> = fmi3GetFMUState;
+                let _: t::SetFmuState<Status> = fmi3SetFMUState;
+                let _: t::FreeFmuState<Status> = fmi3FreeFMUState;
+                let _: t::SerializedFmuStateSize<Status> = fmi3SerializedFMUStateSize;
+                let _: t::SerializeFmuState<Status> = fmi3SerializeFMUState;
+                let _: t::DeserializeFmuState<Status> = fmi3DeserializeFMUState;
+            };
         };
     };
 }
@@ -638,6 +664,10 @@ macro_rules! __fmi3_values {
         ) -> Status {
             unsafe { api::set::<$m, api::$kind>(c, &f::$set_row, vr, nvr, values, n_values) }
         }
+        const _: () = {
+            let _: $crate::fmi3::ffi::types::GetValues<$c, Status> = $get;
+            let _: $crate::fmi3::ffi::types::SetValues<$c, Status> = $set;
+        };
     };
 }
 
@@ -666,5 +696,9 @@ macro_rules! __fmi3_absent {
         ) -> Status {
             unsafe { api::absent::<$m>(c, &f::$set_row, $name, vr, nvr, Some(n_values)) }
         }
+        const _: () = {
+            let _: $crate::fmi3::ffi::types::GetValues<$c, Status> = $get;
+            let _: $crate::fmi3::ffi::types::SetValues<$c, Status> = $set;
+        };
     };
 }

@@ -78,3 +78,66 @@ pub type IntermediateUpdateCallback = unsafe extern "C" fn(
 );
 pub type LockPreemptionCallback = unsafe extern "C" fn();
 pub type UnlockPreemptionCallback = unsafe extern "C" fn();
+
+/// The C types of the functions a host calls, declared once: `export_fmi3!`
+/// checks each of its exports against its type at compile time, and hosts (the
+/// test kit's FMI 3.0 checks, the tests) call through them. The status type is
+/// a parameter: a host that must survive a garbage status reads a plain
+/// `c_int`, the exports return [`Status`].
+pub mod types {
+    use std::ffi::{c_char, c_int};
+
+    use super::{
+        Boolean, Byte, Float64, FmiString, FmuState, Instance, InstanceEnvironment,
+        IntermediateUpdateCallback, LogMessageCallback, ValueReference,
+    };
+
+    pub type GetVersion = unsafe extern "C" fn() -> *const c_char;
+    pub type SetDebugLogging<S = c_int> =
+        unsafe extern "C" fn(Instance, Boolean, usize, *const FmiString) -> S;
+    pub type InstantiateCoSimulation = unsafe extern "C" fn(
+        FmiString,
+        FmiString,
+        FmiString,
+        Boolean,
+        Boolean,
+        Boolean,
+        Boolean,
+        *const ValueReference,
+        usize,
+        InstanceEnvironment,
+        Option<LogMessageCallback>,
+        Option<IntermediateUpdateCallback>,
+    ) -> Instance;
+    pub type FreeInstance = unsafe extern "C" fn(Instance);
+    pub type EnterInitializationMode<S = c_int> =
+        unsafe extern "C" fn(Instance, Boolean, Float64, Float64, Boolean, Float64) -> S;
+    /// ExitInitializationMode, EnterEventMode, EnterStepMode, Terminate, Reset.
+    pub type Plain<S = c_int> = unsafe extern "C" fn(Instance) -> S;
+    /// fmi3GetFloat64, fmi3GetInt32 and every other typed getter, with `T` the
+    /// value's C type.
+    pub type GetValues<T, S = c_int> =
+        unsafe extern "C" fn(Instance, *const ValueReference, usize, *mut T, usize) -> S;
+    /// fmi3SetFloat64 and every other typed setter.
+    pub type SetValues<T, S = c_int> =
+        unsafe extern "C" fn(Instance, *const ValueReference, usize, *const T, usize) -> S;
+    pub type DoStep<S = c_int> = unsafe extern "C" fn(
+        Instance,
+        Float64,
+        Float64,
+        Boolean,
+        *mut Boolean,
+        *mut Boolean,
+        *mut Boolean,
+        *mut Float64,
+    ) -> S;
+    pub type GetFmuState<S = c_int> = unsafe extern "C" fn(Instance, *mut FmuState) -> S;
+    pub type SetFmuState<S = c_int> = unsafe extern "C" fn(Instance, FmuState) -> S;
+    pub type FreeFmuState<S = c_int> = unsafe extern "C" fn(Instance, *mut FmuState) -> S;
+    pub type SerializedFmuStateSize<S = c_int> =
+        unsafe extern "C" fn(Instance, FmuState, *mut usize) -> S;
+    pub type SerializeFmuState<S = c_int> =
+        unsafe extern "C" fn(Instance, FmuState, *mut Byte, usize) -> S;
+    pub type DeserializeFmuState<S = c_int> =
+        unsafe extern "C" fn(Instance, *const Byte, usize, *mut FmuState) -> S;
+}
