@@ -1,5 +1,5 @@
 """quadleg's shared-memory contract for Python peers: message layouts, codes and
-names. Generated from plant/src/ipc/ by `cargo xtask generate`; do not edit.
+names. Generated from msgs/src/ by `cargo xtask generate`; do not edit.
 Needs nothing but the standard library."""
 
 import ctypes

@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- Generated from quadleg's Leg (plant/src/leg.rs) by plant/src/urdf.rs: do not edit;
+<!-- Generated from quadleg's Leg (leg/src/leg.rs) by gen/src/urdf.rs: do not edit;
      `cargo xtask generate` rewrites it. Frames: docs/model.md §1; see docs/visualize.md. -->
 <robot name="quadleg_leg">
   <material name="hip">

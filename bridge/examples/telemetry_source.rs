@@ -12,12 +12,12 @@
 
 use std::time::{Duration, Instant};
 
-use quadleg_plant::ipc::Telemetry;
-use quadleg_plant::ipc::client::{PlantLink, WaitPolicy};
-use quadleg_plant::ipc::names::LegName;
-use quadleg_plant::ipc::server::params_of;
-use quadleg_plant::ipc::telemetry::TelemetryPublisher;
-use quadleg_plant::{Leg, PlantConfig};
+use quadleg_ipc::client::{PlantLink, WaitPolicy};
+use quadleg_ipc::params::params_of;
+use quadleg_ipc::telemetry::TelemetryPublisher;
+use quadleg_leg::{Leg, PlantConfig};
+use quadleg_msgs::Telemetry;
+use quadleg_msgs::names::LegName;
 
 fn monotonic() -> f64 {
     let mut ts = libc::timespec {
@@ -149,7 +149,7 @@ fn control_loop(leg: &LegName, ticks: usize) {
 }
 
 fn main() {
-    quadleg_plant::ipc::node::quiet_logs();
+    quadleg_ipc::node::quiet_logs();
     let args: Vec<String> = std::env::args().skip(1).collect();
     let leg = LegName::new(args.get(1).expect("usage: source|loop LEG ...")).unwrap();
     match args[0].as_str() {

@@ -2,7 +2,7 @@
 //! between (zenoh, iceoryx2, a tap), so that its tests, and a supervisor reading
 //! the exit, tell a bad zenoh config from a port in use or a lost subscription.
 
-use quadleg_plant::ipc::names::LegName;
+use quadleg_msgs::names::LegName;
 
 #[derive(Debug, thiserror::Error)]
 pub enum BridgeError {
@@ -19,8 +19,8 @@ pub enum BridgeError {
         detail: String,
     },
     /// iceoryx2: the node, the service list, the wake-up event, a leg's service.
-    #[error("{0}")]
-    Ipc(String),
+    #[error(transparent)]
+    Ipc(#[from] quadleg_ipc::SetupError),
     /// Receiving a leg's telemetry from iceoryx2 failed.
     #[error("telemetry of leg `{leg}`: {detail}")]
     Receive { leg: LegName, detail: String },

@@ -7,9 +7,10 @@ use std::time::{Duration, Instant};
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
 use iceoryx2::service::port_factory::publish_subscribe::PortFactory as PubSubFactory;
-use quadleg_plant::ipc::Telemetry;
-use quadleg_plant::ipc::names::{LegName, Services};
-use quadleg_plant::ipc::telemetry::{open_service, shortfall, subscriber_buffer};
+use quadleg_ipc::SetupError;
+use quadleg_ipc::telemetry::{open_service, shortfall, subscriber_buffer};
+use quadleg_msgs::Telemetry;
+use quadleg_msgs::names::{LegName, Services};
 use zenoh::bytes::Encoding;
 use zenoh::liveliness::LivelinessToken;
 use zenoh::pubsub::Publisher;
@@ -66,7 +67,7 @@ fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
 
 impl BridgedLeg {
     pub fn new(node: &Node<S>, session: &Session, leg: LegName) -> Result<Self, BridgeError> {
-        let service = open_service(node, &leg).map_err(BridgeError::Ipc)?;
+        let service = open_service(node, &leg)?;
         if let Some(note) = shortfall(&leg, &service) {
             eprintln!("quadleg-bridge: {note}");
         }
@@ -75,9 +76,11 @@ impl BridgedLeg {
             .buffer_size(subscriber_buffer(&service))
             .create()
             .map_err(|e| {
-                BridgeError::Ipc(format!(
-                    "cannot subscribe to the telemetry of leg `{leg}`: {e:?}"
-                ))
+                SetupError::new(
+                    "cannot subscribe to",
+                    format!("the telemetry of leg `{leg}`"),
+                    e,
+                )
             })?;
         let zenoh = |what: &'static str| {
             let leg = leg.clone();

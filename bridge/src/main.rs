@@ -23,14 +23,14 @@ use clap::Parser;
 use iceoryx2::port::listener::ListenerWaitError;
 use iceoryx2::prelude::*;
 use iceoryx2::service::static_config::messaging_pattern::MessagingPattern as Pattern;
-use quadleg_plant::ipc::Telemetry;
-use quadleg_plant::ipc::names::{LegName, Services};
-use quadleg_plant::ipc::node;
+use quadleg_ipc::{SetupError, node};
+use quadleg_msgs::Telemetry;
+use quadleg_msgs::names::{LegName, Services, TELEMETRY_WAKE};
 use zenoh::Wait;
 
 use error::BridgeError;
 use leg::{BridgedLeg, Rate};
-use quadleg_plant::ipc::telemetry::{open_wake, wake};
+use quadleg_ipc::telemetry::{open_wake, wake};
 use tap::Taps;
 
 /// The longest the bridge sleeps without a wake-up.
@@ -108,7 +108,7 @@ fn discover(config: &Config) -> Result<Vec<LegName>, BridgeError> {
         }
         CallbackProgression::Continue
     })
-    .map_err(|e| BridgeError::Ipc(format!("cannot list iceoryx2 services: {e:?}")))?;
+    .map_err(SetupError::of("cannot list", "the iceoryx2 services"))?;
     Ok(legs)
 }
 
@@ -133,8 +133,7 @@ fn run(cli: &Cli) -> Result<(), BridgeError> {
     let node = node::node::<ipc::Service>(
         &format!("quadleg-bridge-{}", std::process::id()),
         node::Role::Owner,
-    )
-    .map_err(BridgeError::Ipc)?;
+    )?;
     let rate = Rate {
         decimate: cli.decimate,
         batch: cli.batch as usize,
@@ -143,15 +142,10 @@ fn run(cli: &Cli) -> Result<(), BridgeError> {
     };
     // Publishers notify this event when they publish (SAMPLES) and when they start
     // (ANNOUNCED): the bridge sleeps on it instead of polling.
-    let wake = open_wake(&node)
-        .map_err(BridgeError::Ipc)?
+    let wake = open_wake(&node)?
         .listener_builder()
         .create()
-        .map_err(|e| {
-            BridgeError::Ipc(format!(
-                "cannot listen on the telemetry wake-up event: {e:?}"
-            ))
-        })?;
+        .map_err(SetupError::of("cannot listen on", TELEMETRY_WAKE))?;
     // The taps, started before the loop so that a bad path or a busy port fails now.
     let mut taps = Taps::default();
     let mut started = Vec::new();
@@ -188,7 +182,7 @@ fn run(cli: &Cli) -> Result<(), BridgeError> {
             Ok(_) => {}
             // SIGINT or SIGTERM arrived while asleep: the stop flag is set.
             Err(ListenerWaitError::InterruptSignal) => continue,
-            Err(e) => return Err(BridgeError::Ipc(format!("telemetry wake-up event: {e:?}"))),
+            Err(e) => return Err(SetupError::new("cannot wait on", TELEMETRY_WAKE, e).into()),
         }
         if announced || last_discovery.elapsed() >= RESCAN {
             last_discovery = Instant::now();

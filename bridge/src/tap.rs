@@ -10,14 +10,13 @@ use std::thread::JoinHandle;
 use std::time::{Duration, SystemTime, UNIX_EPOCH};
 
 use crate::error::BridgeError;
-use quadleg_plant::ipc::Telemetry;
-use quadleg_ros2::LegSample;
+use quadleg_msgs::Telemetry;
 
 /// One sample for a tap: whose, what, and when the bridge took it.
 #[derive(Clone, Debug)]
 pub struct Item {
     pub leg: Arc<str>,
-    pub sample: LegSample,
+    pub sample: Telemetry,
     /// CLOCK_REALTIME when the bridge received the sample from iceoryx2, ns:
     /// the messages' log time and header stamp.
     pub time_ns: u64,
@@ -119,7 +118,7 @@ impl Taps {
         }
         let item = Item {
             leg: Arc::clone(leg),
-            sample: leg_sample(t),
+            sample: *t,
             time_ns: unix_time_ns(),
         };
         for tap in &mut self.0 {
@@ -155,27 +154,6 @@ pub fn unix_time_ns() -> u64 {
     SystemTime::now()
         .duration_since(UNIX_EPOCH)
         .map_or(0, |d| d.as_nanos() as u64)
-}
-
-/// A telemetry record as the ROS 2 view's sample.
-pub fn leg_sample(t: &Telemetry) -> LegSample {
-    LegSample {
-        controller: u8::try_from(t.controller).unwrap_or(0),
-        seq: t.seq,
-        tick: t.tick,
-        t: t.t,
-        q: t.q,
-        qd: t.qd,
-        p: t.p,
-        p_d: t.p_d,
-        e: t.e,
-        tau: t.tau,
-        kp: t.kp,
-        kd: t.kd,
-        rmse: t.rmse,
-        rmse_norm: t.rmse_norm,
-        energy: t.energy,
-    }
 }
 
 #[cfg(test)]

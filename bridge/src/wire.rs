@@ -1,30 +1,20 @@
 //! The zenoh payload: telemetry records in the layout of `docs/ipc.md`, little
 //! endian, 264 bytes each, several back to back when batched.
 //!
-//! Encoded field by field rather than by casting memory, so the bytes are the
-//! documented ones on any host.
+//! Encoded field by field from the message's one definition rather than by
+//! casting memory, so the bytes are the documented ones on any host.
 
-use quadleg_plant::ipc::Telemetry;
+use quadleg_msgs::Telemetry;
 
 /// The declared zenoh encoding's schema: name and version of the record layout.
 pub const SCHEMA: &str = "quadleg.Telemetry.v1";
 /// The size of one record.
 pub const RECORD: usize = 264;
 
+/// Appends `t`'s record: the layout's rows in order (`Telemetry::write_le`).
 pub fn encode(t: &Telemetry, out: &mut Vec<u8>) {
     let start = out.len();
-    out.extend_from_slice(&t.version.to_le_bytes());
-    out.extend_from_slice(&t.controller.to_le_bytes());
-    out.extend_from_slice(&t.seq.to_le_bytes());
-    out.extend_from_slice(&t.tick.to_le_bytes());
-    out.extend_from_slice(&t.t.to_le_bytes());
-    for v in [t.q, t.qd, t.p, t.p_d, t.e, t.tau, t.kp, t.kd, t.rmse] {
-        for x in v {
-            out.extend_from_slice(&x.to_le_bytes());
-        }
-    }
-    out.extend_from_slice(&t.rmse_norm.to_le_bytes());
-    out.extend_from_slice(&t.energy.to_le_bytes());
+    t.write_le(out);
     debug_assert_eq!(out.len() - start, RECORD);
 }
 

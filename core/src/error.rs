@@ -4,7 +4,7 @@
 pub enum Error {
     /// A leg-model failure: an unreachable point, a bad parameter, divergence.
     #[error(transparent)]
-    Model(#[from] quadleg_plant::Error),
+    Model(#[from] quadleg_leg::Error),
     /// A configuration that cannot be run.
     #[error("{0}")]
     Config(String),

@@ -13,7 +13,7 @@ use quadleg_fmi::{
 
 use crate::config::Config;
 use crate::config::params::{Field, Param};
-use quadleg_plant::Vec3;
+use quadleg_leg::Vec3;
 
 const AXES: [&str; 3] = ["x", "y", "z"];
 

@@ -11,6 +11,7 @@ pub mod metrics;
 pub mod path;
 pub mod port;
 pub mod sim;
+pub mod telemetry;
 
 pub use config::Config;
 pub use control::{AnyController, Command, Controller, ControllerKind};

@@ -1,7 +1,7 @@
 //! The paper's evaluation criteria on the control grid (docs/model.md §6), accumulated online
 //! so that the same code serves a finished study run and a live FMU.
 
-use quadleg_plant::Vec3;
+use quadleg_leg::Vec3;
 use serde::{Deserialize, Serialize};
 
 /// "Max |e_i| after the first 0.2 s" (docs/model.md §6).

@@ -3,7 +3,7 @@
 
 use std::f64::consts::PI;
 
-use quadleg_plant::Vec3;
+use quadleg_leg::Vec3;
 use serde::{Deserialize, Serialize};
 
 use crate::config::PathConfig;

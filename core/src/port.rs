@@ -6,7 +6,7 @@
 //! iceoryx2, and a real-time runner adds one that keeps its own clock.
 
 use quadleg_fmi::Enumeration;
-use quadleg_plant::{Plant, State, Vec3};
+use quadleg_leg::{Plant, State, Vec3};
 use serde::{Deserialize, Serialize};
 
 use crate::Error;

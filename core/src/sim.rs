@@ -3,8 +3,8 @@
 //! The study and the FMU's embedded mode both drive this type, so their numbers agree
 //! bit for bit.
 
-use quadleg_plant::kinematics::{fk, ik};
-use quadleg_plant::{Leg, Plant, State, Vec3};
+use quadleg_leg::kinematics::{fk, ik};
+use quadleg_leg::{Leg, Plant, State, Vec3};
 use serde::{Deserialize, Serialize};
 
 use crate::Error;

@@ -8,9 +8,9 @@ use quadleg_core::control::reference_model::{ReferenceModel, discretise};
 use quadleg_core::control::{AdaptiveGains, Atj, Controller, Smc, Tj};
 use quadleg_core::path::Path;
 use quadleg_core::{ClosedLoop, ControllerKind};
-use quadleg_plant::dynamics::{inverse_dynamics, mass_matrix};
-use quadleg_plant::kinematics::{fk, ik};
-use quadleg_plant::{Leg, Vec3};
+use quadleg_leg::dynamics::{inverse_dynamics, mass_matrix};
+use quadleg_leg::kinematics::{fk, ik};
+use quadleg_leg::{Leg, Vec3};
 
 fn close(a: &Vec3, b: &Vec3, tol: f64) -> bool {
     (a - b).abs().max() <= tol
@@ -208,8 +208,8 @@ fn smc_reference_derivatives_match_the_path() {
             smc.joint_reference(t + h, &start).unwrap(),
         );
         let (qa, qc) = (
-            quadleg_plant::kinematics::unwrap_to(&a.q, &b.q),
-            quadleg_plant::kinematics::unwrap_to(&c.q, &b.q),
+            quadleg_leg::kinematics::unwrap_to(&a.q, &b.q),
+            quadleg_leg::kinematics::unwrap_to(&c.q, &b.q),
         );
         assert!(
             close(&b.qd, &((qc - qa) / (2.0 * h)), 1e-7),

@@ -7,8 +7,8 @@ use quadleg_core::path::Path;
 use quadleg_core::port::Measured;
 use quadleg_core::sim::initial_joints;
 use quadleg_core::{AnyController, ClosedLoop, Command, Controller, ControllerKind};
-use quadleg_plant::kinematics::fk;
-use quadleg_plant::{Plant, Vec3};
+use quadleg_leg::kinematics::fk;
+use quadleg_leg::{Plant, Vec3};
 use serde::Deserialize;
 use serde::de::value::{Error as DeError, MapDeserializer};
 

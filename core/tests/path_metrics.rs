@@ -5,7 +5,7 @@ use std::f64::consts::PI;
 use quadleg_core::config::PathConfig;
 use quadleg_core::metrics::Metrics;
 use quadleg_core::path::{Path, TimeLaw};
-use quadleg_plant::Vec3;
+use quadleg_leg::Vec3;
 
 #[test]
 fn time_law_matches_eq28() {

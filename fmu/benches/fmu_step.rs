@@ -8,7 +8,7 @@ use quadleg::model::LegController;
 use quadleg::{ClosedLoop, Config, ControllerKind};
 use quadleg_fmi::fmi2::ffi::ValueReference;
 use quadleg_fmi::{Causality, Log, Model, Value};
-use quadleg_plant::ipc::names::LegName;
+use quadleg_msgs::names::LegName;
 use quadleg_testkit::host::Instance;
 use quadleg_testkit::process::{PlantProcess, sibling_binary, unique_leg};
 

@@ -1,6 +1,7 @@
 //! The leg FMU through its C ABI, from a Rust host: bit-identical to the study, and
 //! independent instances on several threads at once.
 
+use quadleg_fmi::fmi2::Describe as _;
 use std::ffi::{CStr, c_char};
 
 use quadleg::model::LegController;
@@ -148,7 +149,7 @@ fn the_scenario_and_the_fmu_share_each_range() {
 #[test]
 fn every_telemetry_field_is_an_fmu_output() {
     let info = LegController::info();
-    for name in quadleg_plant::ipc::telemetry::fmu_outputs() {
+    for name in quadleg_msgs::telemetry::fmu_outputs() {
         let v = info
             .variables
             .iter()

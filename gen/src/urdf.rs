@@ -23,7 +23,7 @@ use std::f64::consts::{FRAC_PI_2, TAU};
 
 use serde::{Deserialize, Serialize};
 
-use crate::Leg;
+use quadleg_leg::Leg;
 
 /// The robot's name in the URDF.
 pub const ROBOT: &str = "quadleg_leg";
@@ -376,7 +376,7 @@ pub fn urdf(leg: &Leg) -> String {
         .expect("a robot of strings and numbers always serialises");
     format!(
         "<?xml version=\"1.0\"?>\n\
-         <!-- Generated from quadleg's Leg (plant/src/leg.rs) by plant/src/urdf.rs: do not edit;\n     \
+         <!-- Generated from quadleg's Leg (leg/src/leg.rs) by gen/src/urdf.rs: do not edit;\n     \
          `cargo xtask generate` rewrites it. Frames: docs/model.md §1; see docs/visualize.md. -->\n\
          {body}\n"
     )

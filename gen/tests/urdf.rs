@@ -8,10 +8,10 @@ use std::f64::consts::PI;
 use std::path::Path;
 
 use nalgebra::{Isometry3, Rotation3, Translation3, UnitQuaternion};
-use quadleg_plant::dynamics::com_positions;
-use quadleg_plant::kinematics::fk;
-use quadleg_plant::urdf::{self, Joint, LINKS, Origin, Robot};
-use quadleg_plant::{Leg, Vec3};
+use quadleg_gen::urdf::{self, Joint, LINKS, Origin, Robot};
+use quadleg_leg::dynamics::com_positions;
+use quadleg_leg::kinematics::fk;
+use quadleg_leg::{Leg, Vec3};
 
 const PATH: &str = "urdf/quadleg_leg.urdf";
 
@@ -132,10 +132,9 @@ fn every_link_is_its_slender_rod() {
     }
 }
 
-#[cfg(feature = "ipc")]
 #[test]
 fn the_effort_limit_is_the_real_time_plants() {
-    use quadleg_plant::ipc::realtime::DEFAULT_TORQUE_LIMIT;
+    use quadleg_plant::realtime::DEFAULT_TORQUE_LIMIT;
     assert!(
         DEFAULT_TORQUE_LIMIT
             .iter()

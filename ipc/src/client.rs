@@ -14,11 +14,14 @@ use iceoryx2::prelude::*;
 use iceoryx2::service::builder::publish_subscribe::PublishSubscribeOpenError;
 use iceoryx2::service::port_factory::publish_subscribe::PortFactory;
 
-use super::error::LinkError;
-use super::names::{LegName, Services};
-use super::node::{Role, node, service_name};
-use super::server::IDLE_SPIN;
-use super::{LOCKSTEP_VERSION, PlantParams, PlantRequest, PlantResponse, flags, kind, status};
+use quadleg_msgs::names::{LegName, Services};
+use quadleg_msgs::settings::lockstep::IDLE_SPIN;
+use quadleg_msgs::{
+    LOCKSTEP_VERSION, PlantParams, PlantRequest, PlantResponse, flags, kind, status,
+};
+
+use crate::error::{LinkError, SetupError};
+use crate::node::{Role, node, service_name};
 
 type S = ipc_threadsafe::Service;
 
@@ -69,7 +72,7 @@ fn open_pubsub<T: core::fmt::Debug + ZeroCopySend>(
     name: &str,
 ) -> Result<PortFactory<S, T, ()>, LinkError> {
     match node
-        .service_builder(&service_name(name).map_err(LinkError::Setup)?)
+        .service_builder(&service_name(name)?)
         .publish_subscribe::<T>()
         .open()
     {
@@ -78,7 +81,7 @@ fn open_pubsub<T: core::fmt::Debug + ZeroCopySend>(
             leg: leg.clone(),
             service: name.to_owned(),
         }),
-        Err(e) => Err(LinkError::Setup(format!("cannot open {name}: {e:?}"))),
+        Err(e) => Err(SetupError::new("cannot open", name, e).into()),
     }
 }
 
@@ -86,21 +89,21 @@ impl PlantLink {
     /// Opens the leg's services, which only a plant creates: fails at once if none runs.
     pub fn connect(leg: &LegName, wait: WaitPolicy) -> Result<Self, LinkError> {
         let names = Services::of(leg);
-        let node = node::<S>(&format!("quadleg-controller-{leg}"), Role::Guest)
-            .map_err(LinkError::Setup)?;
+        let node = node::<S>(&format!("quadleg-controller-{leg}"), Role::Guest)?;
         let request_service = open_pubsub::<PlantRequest>(&node, leg, &names.request)?;
         let response_service = open_pubsub::<PlantResponse>(&node, leg, &names.response)?;
         let open_event = |name: &str| {
-            node.service_builder(&service_name(name).map_err(LinkError::Setup)?)
+            node.service_builder(&service_name(name)?)
                 .event()
                 .open()
                 .map_err(|e| {
-                    LinkError::Setup(format!(
-                        "cannot open {name}: {e:?} (is the plant for leg `{leg}` running?)"
+                    LinkError::from(SetupError::new(
+                        "cannot open",
+                        format!("{name} (is the plant for leg `{leg}` running?)"),
+                        e,
                     ))
                 })
         };
-        let port = |what: String| LinkError::Setup(what);
         let wake_service = open_event(&names.plant_wake)?;
         let woken_service = open_event(&names.controller_wake)?;
         let link = Self {
@@ -108,19 +111,19 @@ impl PlantLink {
                 .publisher_builder()
                 .backpressure_strategy(BackpressureStrategy::DiscardData)
                 .create()
-                .map_err(|e| port(format!("cannot publish on {}: {e:?}", names.request)))?,
+                .map_err(SetupError::of("cannot publish on", &names.request))?,
             responses: response_service
                 .subscriber_builder()
                 .create()
-                .map_err(|e| port(format!("cannot subscribe to {}: {e:?}", names.response)))?,
+                .map_err(SetupError::of("cannot subscribe to", &names.response))?,
             wake_plant: wake_service
                 .notifier_builder()
                 .create()
-                .map_err(|e| port(format!("notifier: {e:?}")))?,
+                .map_err(SetupError::of("cannot notify on", &names.plant_wake))?,
             woken: woken_service
                 .listener_builder()
                 .create()
-                .map_err(|e| port(format!("listener: {e:?}")))?,
+                .map_err(SetupError::of("cannot listen on", &names.controller_wake))?,
             leg: leg.clone(),
             wait,
             seq: 0,

@@ -4,6 +4,8 @@
 
 use iceoryx2::prelude::*;
 
+use crate::error::SetupError;
+
 /// Who may clean up after dead nodes.
 ///
 /// iceoryx2 tells a dead node from a live one by a file lock, and POSIX locks are
@@ -35,22 +37,22 @@ pub fn config(role: Role) -> Config {
 /// A node named `name`, leaving signals to the host.
 ///
 /// An owner's node also removes the resources of dead nodes (a SIGKILLed plant, say).
-pub fn node<S: Service>(name: &str, role: Role) -> Result<Node<S>, String> {
+pub fn node<S: Service>(name: &str, role: Role) -> Result<Node<S>, SetupError> {
     let name: NodeName = name
         .try_into()
-        .map_err(|e| format!("invalid iceoryx2 node name `{name}`: {e:?}"))?;
+        .map_err(|e| SetupError::new("invalid iceoryx2 node name", format!("`{name}`"), e))?;
     NodeBuilder::new()
         .name(&name)
         .config(&config(role))
         .signal_handling_mode(SignalHandlingMode::Disabled)
         .create::<S>()
-        .map_err(|e| format!("cannot create an iceoryx2 node: {e:?}"))
+        .map_err(|e| SetupError::new("cannot create", "an iceoryx2 node", e))
 }
 
 /// An iceoryx2 service name, or an error naming it.
-pub fn service_name(name: &str) -> Result<ServiceName, String> {
+pub fn service_name(name: &str) -> Result<ServiceName, SetupError> {
     name.try_into()
-        .map_err(|e| format!("invalid service name `{name}`: {e:?}"))
+        .map_err(|e| SetupError::new("invalid service name", format!("`{name}`"), e))
 }
 
 /// Quiets iceoryx2's own console logger to warnings, unless `IOX2_LOG_LEVEL` says otherwise.

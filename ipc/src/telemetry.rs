@@ -7,18 +7,16 @@ use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::prelude::*;
 
-use super::names::{LegName, Services, TELEMETRY_WAKE};
-use super::node::{Role, node, service_name};
-use super::{TELEMETRY_VERSION, Telemetry};
+use quadleg_msgs::names::{LegName, Services, TELEMETRY_WAKE};
+use quadleg_msgs::settings::telemetry::{
+    MAX_NODES, MAX_PUBLISHERS, MAX_SUBSCRIBERS, SUBSCRIBER_BUFFER, WAKE_PORTS,
+};
+use quadleg_msgs::{TELEMETRY_VERSION, Telemetry};
+
+use crate::error::{SetupError, TelemetryError};
+use crate::node::{Role, node, service_name};
 
 type S = ipc_threadsafe::Service;
-
-/// Room for a reader that stalls 80 ms while an unpaced FMU publishes at 25 kHz,
-/// and a history that covers the first 80 ms of a run for a reader that joins late.
-pub const SUBSCRIBER_BUFFER: usize = 2048;
-pub const MAX_SUBSCRIBERS: usize = 8;
-pub const MAX_PUBLISHERS: usize = 4;
-pub const MAX_NODES: usize = 16;
 
 /// Opens the telemetry service of `leg`, creating it with this build's settings
 /// if it does not exist.
@@ -30,8 +28,10 @@ pub const MAX_NODES: usize = 16;
 pub fn open_service<T: Service>(
     node: &Node<T>,
     leg: &LegName,
-) -> Result<iceoryx2::service::port_factory::publish_subscribe::PortFactory<T, Telemetry, ()>, String>
-{
+) -> Result<
+    iceoryx2::service::port_factory::publish_subscribe::PortFactory<T, Telemetry, ()>,
+    SetupError,
+> {
     use iceoryx2::service::builder::publish_subscribe::{
         PublishSubscribeOpenError as Open, PublishSubscribeOpenOrCreateError as OpenOrCreate,
     };
@@ -61,8 +61,8 @@ pub fn open_service<T: Service>(
         )) => builder()
             .enable_safe_overflow(true)
             .open()
-            .map_err(|e| format!("cannot open {name}: {e:?}")),
-        made => made.map_err(|e| format!("cannot open {name}: {e:?}")),
+            .map_err(SetupError::of("cannot open", &name)),
+        made => made.map_err(SetupError::of("cannot open", &name)),
     }
 }
 
@@ -110,33 +110,33 @@ pub fn subscriber_buffer<T: Service>(
     SUBSCRIBER_BUFFER.min(service.static_config().subscriber_max_buffer_size())
 }
 
-/// The [`TELEMETRY_WAKE`] event ids.
+/// The [`TELEMETRY_WAKE`] event ids, as iceoryx2 takes them
+/// (`quadleg_msgs::settings::telemetry`).
 pub mod wake {
     use iceoryx2::prelude::EventId;
+    use quadleg_msgs::settings::telemetry as settings;
+
     /// Samples were published.
-    pub const SAMPLES: EventId = EventId::new(1);
+    pub const SAMPLES: EventId = EventId::new(settings::WAKE_SAMPLES);
     /// A publisher started: a new leg may have appeared.
-    pub const ANNOUNCED: EventId = EventId::new(2);
+    pub const ANNOUNCED: EventId = EventId::new(settings::WAKE_ANNOUNCED);
     /// A publisher notifies SAMPLES at most this often.
-    pub const INTERVAL: std::time::Duration = std::time::Duration::from_micros(50);
+    pub const INTERVAL: std::time::Duration = settings::WAKE_INTERVAL;
 }
 
 /// Opens the [`TELEMETRY_WAKE`] event, creating it if needed.
 pub fn open_wake<T: Service>(
     node: &Node<T>,
-) -> Result<iceoryx2::service::port_factory::event::PortFactory<T>, String> {
+) -> Result<iceoryx2::service::port_factory::event::PortFactory<T>, SetupError> {
     node.service_builder(&service_name(TELEMETRY_WAKE)?)
         .event()
         .max_nodes(WAKE_PORTS)
         .max_notifiers(WAKE_PORTS)
         .max_listeners(MAX_SUBSCRIBERS)
-        .event_id_max_value(2)
+        .event_id_max_value(quadleg_msgs::settings::telemetry::WAKE_ANNOUNCED)
         .open_or_create()
-        .map_err(|e| format!("cannot open {TELEMETRY_WAKE}: {e:?}"))
+        .map_err(SetupError::of("cannot open", TELEMETRY_WAKE))
 }
-
-/// Publishers (and their nodes) the shared wake-up event has room for.
-pub const WAKE_PORTS: usize = 128;
 
 pub struct TelemetryPublisher {
     publisher: Publisher<S, Telemetry, ()>,
@@ -150,7 +150,7 @@ pub struct TelemetryPublisher {
 }
 
 impl TelemetryPublisher {
-    pub fn new(leg: &LegName) -> Result<Self, String> {
+    pub fn new(leg: &LegName) -> Result<Self, SetupError> {
         let node = node::<S>(&format!("quadleg-telemetry-{leg}"), Role::Guest)?;
         let service = open_service(&node, leg)?;
         let note = shortfall(leg, &service);
@@ -158,7 +158,9 @@ impl TelemetryPublisher {
             .publisher_builder()
             .backpressure_strategy(BackpressureStrategy::DiscardData)
             .create()
-            .map_err(|e| format!("cannot publish telemetry of leg `{leg}`: {e:?}"))?;
+            .map_err(|e| {
+                SetupError::new("cannot publish telemetry of leg", format!("`{leg}`"), e)
+            })?;
         // Announce the leg, then wake readers as samples come. A failure here costs
         // readers their wake-ups, never the controller its telemetry.
         let wake = open_wake(&node)
@@ -189,17 +191,17 @@ impl TelemetryPublisher {
     /// Publishes `sample` with the next sequence number. Never blocks; a failed send
     /// is reported, not retried.
     #[inline]
-    pub fn publish(&mut self, mut sample: Telemetry) -> Result<(), String> {
+    pub fn publish(&mut self, mut sample: Telemetry) -> Result<(), TelemetryError> {
         sample.version = TELEMETRY_VERSION;
         sample.seq = self.seq;
         self.seq += 1;
         let slot = self
             .publisher
             .loan_uninit()
-            .map_err(|e| format!("telemetry loan failed: {e:?}"))?;
+            .map_err(|e| TelemetryError::Loan(format!("{e:?}")))?;
         slot.write_payload(sample)
             .send()
-            .map_err(|e| format!("telemetry send failed: {e:?}"))?;
+            .map_err(|e| TelemetryError::Send(format!("{e:?}")))?;
         if let Some((notifier, last)) = &mut self.wake {
             let now = Instant::now();
             if now - *last >= wake::INTERVAL {
@@ -208,62 +210,5 @@ impl TelemetryPublisher {
             }
         }
         Ok(())
-    }
-}
-
-/// How many outputs [`Telemetry::from_outputs`] takes: the record's f64 fields
-/// after `t`, from `q` to `energy`.
-pub const OUTPUT_VALUES: usize = 29;
-
-/// The FMU outputs a telemetry record holds, in the record's order (`q[1]` …
-/// `energy`): the names of its layout rows after `t`, with `[1]`…`[3]` for
-/// 3-vectors. A host that publishes telemetry for an FMU reads these.
-///
-/// The gains are `Kp`, `Kd` in the FMU (the paper's symbols, which users' models
-/// name) and `kp`, `kd` in the record; `fmu/tests/fmu_abi.rs` checks that every
-/// name is an output of the FMU.
-pub fn fmu_outputs() -> Vec<String> {
-    let rows = super::layout::TELEMETRY.fields;
-    let first = rows
-        .iter()
-        .position(|f| f.name == "q")
-        .expect("the record holds q");
-    let mut names = Vec::with_capacity(OUTPUT_VALUES);
-    for f in &rows[first..] {
-        let name = match f.name {
-            "kp" => "Kp",
-            "kd" => "Kd",
-            other => other,
-        };
-        if f.count == 1 {
-            names.push(name.to_owned());
-        } else {
-            names.extend((1..=f.count).map(|i| format!("{name}[{i}]")));
-        }
-    }
-    names
-}
-
-impl Telemetry {
-    /// A record from the values of [`fmu_outputs`], in that order.
-    pub fn from_outputs(controller: u32, tick: u64, t: f64, v: &[f64; OUTPUT_VALUES]) -> Self {
-        let three = |i: usize| [v[i], v[i + 1], v[i + 2]];
-        Self {
-            controller,
-            tick,
-            t,
-            q: three(0),
-            qd: three(3),
-            p: three(6),
-            p_d: three(9),
-            e: three(12),
-            tau: three(15),
-            kp: three(18),
-            kd: three(21),
-            rmse: three(24),
-            rmse_norm: v[27],
-            energy: v[28],
-            ..Self::default()
-        }
     }
 }

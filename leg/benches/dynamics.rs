@@ -2,7 +2,7 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use quadleg_plant::{Leg, Plant, PlantConfig, Vec3, dynamics, kinematics};
+use quadleg_leg::{Leg, Plant, PlantConfig, Vec3, dynamics, kinematics};
 
 fn bench(c: &mut Criterion) {
     let leg = Leg::default();

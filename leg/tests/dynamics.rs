@@ -4,13 +4,13 @@ use std::f64::consts::FRAC_PI_2;
 
 use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, Translation3, Vector3};
 use proptest::prelude::*;
-use quadleg_plant::dynamics::{
+use quadleg_leg::dynamics::{
     coriolis, coriolis_matrix, forward_dynamics, gravity, inverse_dynamics, kinetic_energy,
     mass_matrix, potential_energy,
 };
-use quadleg_plant::integrate::rk4_step;
-use quadleg_plant::kinematics::fk;
-use quadleg_plant::{Leg, Mat3, State, Vec3};
+use quadleg_leg::integrate::rk4_step;
+use quadleg_leg::kinematics::fk;
+use quadleg_leg::{Leg, Mat3, State, Vec3};
 
 /// The bodies exactly as docs/model.md builds them, frame by frame, with no closed form.
 struct Bodies {

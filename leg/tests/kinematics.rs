@@ -3,8 +3,8 @@
 use std::f64::consts::PI;
 
 use proptest::prelude::*;
-use quadleg_plant::kinematics::{fk, ik, ik_near, jacobian, jdot_qdot, unwrap_to, wrap_pi};
-use quadleg_plant::{Error, Leg, Mat3, Vec3};
+use quadleg_leg::kinematics::{fk, ik, ik_near, jacobian, jdot_qdot, unwrap_to, wrap_pi};
+use quadleg_leg::{Error, Leg, Mat3, Vec3};
 
 fn numeric_jacobian(leg: &Leg, q: &Vec3) -> Mat3 {
     let h = 1e-6;

@@ -2,8 +2,6 @@
 //! period, published by a plant that keeps its own time (`quadleg-plant
 //! --real-time`, or a hardware driver).
 
-use iceoryx2::prelude::ZeroCopySend;
-
 /// [`JointState::status`] bits.
 pub mod state_status {
     /// No command has arrived yet: the clock waits at k = 0 with the leg held at
@@ -22,38 +20,38 @@ pub mod state_status {
     pub const DIVERGED: u32 = 32;
 }
 
-/// The leg at t_k, once per period (`quadleg/<leg>/rt/state`).
-#[repr(C)]
-#[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
-#[type_name("quadleg::JointState.v2")]
-pub struct JointState {
-    /// 2.
-    pub version: u32,
-    /// [`state_status`] bits.
-    pub status: u32,
-    /// The period k this state starts; a command for it must carry the same k.
-    pub k: u64,
-    /// t_k = k T, s: the plant's clock.
-    pub t: f64,
-    /// CLOCK_MONOTONIC when this sample was published, ns.
-    pub stamp_ns: u64,
-    /// CLOCK_MONOTONIC of period k's scheduled start, ns (stamp_ns minus the
-    /// plant's own wake-up lateness).
-    pub period_start_ns: u64,
-    /// T, ns.
-    pub period_ns: u64,
-    /// D: a command for period k counts if it arrives by period_start_ns + D, ns.
-    pub deadline_ns: u64,
-    /// Joint angles at t_k, rad, and rates, rad/s.
-    pub q: [f64; 3],
-    pub qd: [f64; 3],
-    /// The torque actually applied over period k − 1 (after limits, hold or safe
-    /// action), N·m.
-    pub tau: [f64; 3],
-    /// Periods whose command missed its deadline, since the plant started.
-    pub misses: u64,
-    /// Periods whose torque was clipped to the limits, since the plant started.
-    pub saturations: u64,
+crate::message! {
+    /// The leg at t_k, once per period (`quadleg/<leg>/rt/state`).
+    #[type_name("quadleg::JointState.v2")]
+    #[direction("protocol 2, real-time plant → controller, once per period")]
+    pub struct JointState {
+        /// 2
+        pub version: u32,
+        /// bits: 1 WAITING, 2 MISSED, 4 WATCHDOG, 8 SATURATED, 16 SAFE, 32 DIVERGED (see below)
+        pub status: u32,
+        /// the period this state starts; a command for it carries the same k
+        pub k: u64,
+        /// t_k = k T, s
+        pub t: f64,
+        /// CLOCK_MONOTONIC at publication, ns
+        pub stamp_ns: u64,
+        /// CLOCK_MONOTONIC of period k's scheduled start, ns
+        pub period_start_ns: u64,
+        /// T, ns
+        pub period_ns: u64,
+        /// D: the command for k must arrive by period_start_ns + D, ns
+        pub deadline_ns: u64,
+        /// joint angles at t_k, rad
+        pub q: [f64; 3],
+        /// joint rates at t_k, rad/s
+        pub qd: [f64; 3],
+        /// the torque applied over period k − 1 (after limits, hold or safe action), N·m
+        pub tau: [f64; 3],
+        /// periods whose command missed its deadline, since the plant started
+        pub misses: u64,
+        /// periods whose torque was clipped, since the plant started
+        pub saturations: u64,
+    }
 }
 
 const _: () = assert!(size_of::<JointState>() == 144);

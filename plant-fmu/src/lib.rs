@@ -12,9 +12,10 @@ pub mod variables;
 use quadleg_core::config::Config;
 use quadleg_core::fmu::{DEFAULT_STEP_TICKS, ticks_in_step};
 use quadleg_core::sim::initial_joints;
+use quadleg_fmi::fmi2::Describe as _;
 use quadleg_fmi::{Log, Model, ModelInfo, Result as ModelResult};
-use quadleg_plant::kinematics::fk;
-use quadleg_plant::{Plant, State, Vec3};
+use quadleg_leg::kinematics::fk;
+use quadleg_leg::{Plant, State, Vec3};
 use serde::{Deserialize, Serialize};
 
 /// What the outputs show: the state at the current communication point.

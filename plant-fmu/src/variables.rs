@@ -10,7 +10,7 @@ use std::sync::OnceLock;
 use quadleg_core::config::Config;
 use quadleg_core::fmu::{self, param, real};
 use quadleg_fmi::{Access, Causality, ModelInfo, Range, Value, Variable};
-use quadleg_plant::Vec3;
+use quadleg_leg::Vec3;
 
 use super::{LegPlant, View};
 

@@ -4,7 +4,7 @@ use quadleg_core::config::Config;
 use quadleg_core::port::{Advanced, PlantPort};
 use quadleg_core::{ClosedLoop, ControllerKind, Error};
 use quadleg_fmi::{Log, Model};
-use quadleg_plant::{State, Vec3};
+use quadleg_leg::{State, Vec3};
 use quadleg_plant_fmu::LegPlant;
 
 /// The plant FMU's model as a plant port: the torque is its input, one period

@@ -8,11 +8,11 @@ use std::process::{Child, Command};
 use std::time::{Duration, Instant};
 
 use iceoryx2::prelude::*;
-use quadleg_plant::ipc::client::{PlantLink, WaitPolicy};
-use quadleg_plant::ipc::node::{Role, node, quiet_logs};
-use quadleg_plant::ipc::server::params_of;
-use quadleg_plant::ipc::{LegName, PlantRequest, PlantResponse};
-use quadleg_plant::{Leg, PlantConfig};
+use quadleg_ipc::client::{PlantLink, WaitPolicy};
+use quadleg_ipc::node::{Role, node, quiet_logs};
+use quadleg_ipc::params::params_of;
+use quadleg_leg::{Leg, PlantConfig};
+use quadleg_msgs::{LegName, PlantRequest, PlantResponse};
 
 const WARMUP: usize = 5_000;
 const SAMPLES: usize = 50_000;
@@ -28,7 +28,8 @@ fn names(tag: &str) -> (String, String) {
 /// The far side of the bare patterns: answer every request until told to stop.
 fn echo(role: &str) -> Result<(), String> {
     let (pattern, tag) = role.split_once(':').ok_or("bad role")?;
-    let node = node::<ipc::Service>("quadleg-bench-echo", Role::Owner)?;
+    let node =
+        node::<ipc::Service>("quadleg-bench-echo", Role::Owner).map_err(|e| e.to_string())?;
     let (ping, pong) = names(tag);
     let deadline = Instant::now() + Duration::from_secs(120);
     match pattern {
@@ -282,8 +283,8 @@ fn bench_link(tag: &str) -> (Vec<Duration>, Vec<Duration>) {
 /// One telemetry sample published, with iceoryx2's loan API (what
 /// `TelemetryPublisher` does) and with `send_copy`, in the same run and service.
 fn bench_telemetry_sends(tag: &str) -> (Vec<Duration>, Vec<Duration>) {
-    use quadleg_plant::ipc::Telemetry;
-    use quadleg_plant::ipc::telemetry::open_service;
+    use quadleg_ipc::telemetry::open_service;
+    use quadleg_msgs::Telemetry;
     let leg = LegName::new(&format!("sends{tag}")).unwrap();
     let node = node::<ipc_threadsafe::Service>("quadleg-bench-sends", Role::Guest).unwrap();
     let service = open_service(&node, &leg).unwrap();
@@ -342,7 +343,7 @@ fn main() {
     let (loaned, copied) = bench_telemetry_sends(&tag);
     println!(
         "one Telemetry sample ({} B) published, alternating in one run:",
-        size_of::<quadleg_plant::ipc::Telemetry>()
+        size_of::<quadleg_msgs::Telemetry>()
     );
     report("  loan_uninit + write_payload + send (zero-copy)", loaned);
     report("  send_copy", copied);

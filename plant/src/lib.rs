@@ -1,25 +1,11 @@
-//! The quadruped leg of Shojaei, Rahmanei & Sadati as plain data and pure functions.
-//!
-//! Everything here follows docs/model.md §1–2 exactly: [`leg`] holds the parameters,
-//! [`kinematics`] and [`dynamics`] are pure functions of `(leg, q, q̇)`, and
-//! [`integrate`] advances the leg under a held torque with classical RK4.
-//! Nothing allocates on the heap per step.
+//! The plant's side of the shared-memory contract: the lock-step server
+//! ([`server`]) and the real-time driver ([`realtime`]), which the
+//! `quadleg-plant` process runs. Both build on `quadleg-ipc` (ports, node,
+//! scheduling) and `quadleg-leg` (the science); nothing that only talks to a
+//! plant links this crate.
 
-pub mod dynamics;
 pub mod error;
-pub mod integrate;
-#[cfg(feature = "ipc")]
-pub mod ipc;
-pub mod kinematics;
-pub mod leg;
-#[cfg(feature = "urdf")]
-pub mod urdf;
+pub mod realtime;
+pub mod server;
 
-pub use error::Error;
-pub use integrate::{Plant, PlantConfig, State};
-pub use leg::{Leg, Link};
-
-/// The numeric type of every vector in the model: fixed-size, stack-allocated.
-pub type Vec3 = nalgebra::Vector3<f64>;
-/// The numeric type of every 3×3 matrix in the model.
-pub type Mat3 = nalgebra::Matrix3<f64>;
+pub use error::PlantError;

@@ -18,12 +18,15 @@ use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
 
-use super::names::{LegName, Services};
-use super::node::service_name;
-use super::scheduling::{monotonic_ns, sleep_until};
-use super::server::MAX_NODES;
-use super::{JointCommand, JointState, REALTIME_VERSION, command_flags, state_status};
-use crate::{Leg, Plant, PlantConfig, Vec3};
+use quadleg_ipc::SetupError;
+use quadleg_ipc::realtime::RealTimeServices;
+use quadleg_ipc::scheduling::{monotonic_ns, sleep_until};
+use quadleg_leg::{Leg, Plant, PlantConfig, Vec3};
+use quadleg_msgs::names::LegName;
+use quadleg_msgs::settings::realtime::COMMAND_BUFFER;
+use quadleg_msgs::{JointCommand, JointState, REALTIME_VERSION, command_flags, state_status};
+
+use crate::error::PlantError;
 
 type S = ipc::Service;
 
@@ -33,12 +36,6 @@ pub const DEFAULT_TORQUE_LIMIT: [f64; 3] = [20.0, 20.0, 20.0];
 
 /// The safe action's joint damping, N·m·s/rad: τ = −B q̇, within the limits.
 pub const DEFAULT_DAMPING: f64 = 1.0;
-
-/// How many commands a plant keeps per leg between two latches.
-pub const COMMAND_BUFFER: usize = 8;
-
-/// The most states a subscriber may keep (a runner keeps 2; a recorder more).
-pub const STATE_BUFFER: usize = 256;
 
 /// A real-time plant's schedule and its safety settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -68,27 +65,35 @@ impl Settings {
         }
     }
 
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), PlantError> {
         if !(self.period.is_finite() && self.period >= 1e-5 && self.period <= 1.0) {
-            return Err(format!("--period {} s: use 10 µs to 1 s", self.period));
+            return Err(PlantError::Settings(format!(
+                "--period {} s: use 10 µs to 1 s",
+                self.period
+            )));
         }
         if !(self.deadline > 0.0 && self.deadline < self.period) {
-            return Err(format!(
+            return Err(PlantError::Settings(format!(
                 "--deadline {} s: use more than 0 and less than the period ({} s)",
                 self.deadline, self.period
-            ));
+            )));
         }
         if self.watchdog == 0 {
-            return Err("--watchdog 0: use at least 1 period".into());
-        }
-        if !self.torque_limit.iter().all(|l| l.is_finite() && *l > 0.0) {
-            return Err(format!(
-                "torque limits {:?}: use finite values above 0",
-                self.torque_limit
+            return Err(PlantError::Settings(
+                "--watchdog 0: use at least 1 period".into(),
             ));
         }
+        if !self.torque_limit.iter().all(|l| l.is_finite() && *l > 0.0) {
+            return Err(PlantError::Settings(format!(
+                "torque limits {:?}: use finite values above 0",
+                self.torque_limit
+            )));
+        }
         if !(self.damping.is_finite() && self.damping >= 0.0) {
-            return Err(format!("damping {}: use a finite value ≥ 0", self.damping));
+            return Err(PlantError::Settings(format!(
+                "damping {}: use a finite value ≥ 0",
+                self.damping
+            )));
         }
         Ok(())
     }
@@ -145,9 +150,9 @@ impl Driver {
         config: &PlantConfig,
         q0: Vec3,
         settings: Settings,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, PlantError> {
         settings.validate()?;
-        let plant = Plant::new(leg, config, q0).map_err(|e| e.to_string())?;
+        let plant = Plant::new(leg, config, q0)?;
         Ok(Self {
             plant,
             settings,
@@ -212,7 +217,7 @@ impl Driver {
     /// Closes the current period at its deadline with the newest accepted command
     /// that arrived by then, if any, and integrates it. Before the first command
     /// the clock waits: nothing moves and nothing is missed.
-    pub fn close_period(&mut self, command: Option<&JointCommand>) -> Result<(), String> {
+    pub fn close_period(&mut self, command: Option<&JointCommand>) -> Result<(), PlantError> {
         if self.status & state_status::DIVERGED != 0 {
             return Ok(());
         }
@@ -261,7 +266,10 @@ impl Driver {
         }
         if let Err(e) = self.plant.advance(&tau, self.settings.period) {
             self.status = status | state_status::DIVERGED;
-            return Err(format!("the dynamics diverged in period {}: {e}", self.k));
+            return Err(PlantError::Diverged {
+                k: self.k,
+                source: e,
+            });
         }
         self.applied = tau;
         self.status = status;
@@ -282,51 +290,6 @@ impl Driver {
     }
 }
 
-/// A leg's three protocol-2 services, opened (or created) with the settings of
-/// `docs/ipc.md`: the plant, the runner and any recorder open them here.
-pub struct RealTimeServices {
-    pub states: iceoryx2::service::port_factory::publish_subscribe::PortFactory<S, JointState, ()>,
-    pub commands:
-        iceoryx2::service::port_factory::publish_subscribe::PortFactory<S, JointCommand, ()>,
-    pub wake: iceoryx2::service::port_factory::event::PortFactory<S>,
-    pub names: Services,
-}
-
-impl RealTimeServices {
-    pub fn open(node: &Node<S>, leg: &LegName) -> Result<Self, String> {
-        let names = Services::of(leg);
-        let err = |name: &str, e: &dyn core::fmt::Debug| format!("cannot open {name}: {e:?}");
-        let states = node
-            .service_builder(&service_name(&names.rt_state)?)
-            .publish_subscribe::<JointState>()
-            .max_nodes(MAX_NODES)
-            .max_subscribers(MAX_NODES)
-            .subscriber_max_buffer_size(STATE_BUFFER)
-            .open_or_create()
-            .map_err(|e| err(&names.rt_state, &e))?;
-        let commands = node
-            .service_builder(&service_name(&names.rt_command)?)
-            .publish_subscribe::<JointCommand>()
-            .max_nodes(MAX_NODES)
-            .max_publishers(MAX_NODES)
-            .subscriber_max_buffer_size(COMMAND_BUFFER)
-            .open_or_create()
-            .map_err(|e| err(&names.rt_command, &e))?;
-        let wake = node
-            .service_builder(&service_name(&names.rt_wake)?)
-            .event()
-            .max_nodes(MAX_NODES)
-            .open_or_create()
-            .map_err(|e| err(&names.rt_wake, &e))?;
-        Ok(Self {
-            states,
-            commands,
-            wake,
-            names,
-        })
-    }
-}
-
 /// One leg's iceoryx2 ports in real-time mode.
 struct RealTimeLeg {
     leg: LegName,
@@ -338,22 +301,22 @@ struct RealTimeLeg {
 }
 
 impl RealTimeLeg {
-    fn new(node: &Node<S>, leg: LegName, driver: Driver) -> Result<Self, String> {
+    fn new(node: &Node<S>, leg: LegName, driver: Driver) -> Result<Self, PlantError> {
         let services = RealTimeServices::open(node, &leg)?;
         let names = &services.names;
-        let err =
-            |what: &str, name: &str, e: &dyn core::fmt::Debug| format!("{what} {name}: {e:?}");
         if services.states.dynamic_config().number_of_publishers() > 0 {
-            return Err(format!(
-                "leg `{leg}` is already served by another real-time plant ({} has a publisher)",
-                names.rt_state
-            ));
+            return Err(PlantError::Busy {
+                leg,
+                what: "real-time plant",
+                service: names.rt_state.clone(),
+                port: "publisher",
+            });
         }
         let wake = services
             .wake
             .notifier_builder()
             .create()
-            .map_err(|e| err("cannot notify on", &names.rt_wake, &e))?;
+            .map_err(SetupError::of("cannot notify on", &names.rt_wake))?;
         let (states, commands) = (&services.states, &services.commands);
         Ok(Self {
             wake,
@@ -361,37 +324,37 @@ impl RealTimeLeg {
                 .publisher_builder()
                 .backpressure_strategy(BackpressureStrategy::DiscardData)
                 .create()
-                .map_err(|e| err("cannot publish on", &names.rt_state, &e))?,
+                .map_err(SetupError::of("cannot publish on", &names.rt_state))?,
             commands: commands
                 .subscriber_builder()
                 .buffer_size(COMMAND_BUFFER)
                 .create()
-                .map_err(|e| err("cannot subscribe to", &names.rt_command, &e))?,
+                .map_err(SetupError::of("cannot subscribe to", &names.rt_command))?,
             leg,
             driver,
         })
     }
 
-    fn publish(&mut self, period_start_ns: u64) -> Result<(), String> {
+    fn publish(&mut self, period_start_ns: u64) -> Result<(), PlantError> {
         let sample = self
             .states
             .loan_uninit()
-            .map_err(|e| format!("leg `{}`: cannot loan a state sample: {e:?}", self.leg))?;
+            .map_err(PlantError::port(&self.leg, "cannot loan a state sample"))?;
         let sample = sample.write_payload(self.driver.state(period_start_ns, monotonic_ns()));
         sample
             .send()
             .map(|_| ())
-            .map_err(|e| format!("leg `{}`: cannot send the state: {e:?}", self.leg))
+            .map_err(PlantError::port(&self.leg, "cannot send the state"))
     }
 
     /// Takes every command that has arrived and closes the period with the newest
     /// one for it.
-    fn latch(&mut self) -> Result<(), String> {
+    fn latch(&mut self) -> Result<(), PlantError> {
         let mut newest: Option<JointCommand> = None;
         while let Some(sample) = self
             .commands
             .receive()
-            .map_err(|e| format!("leg `{}`: commands: {e:?}", self.leg))?
+            .map_err(PlantError::port(&self.leg, "commands"))?
         {
             let c = *sample;
             if self.driver.accepts(&c) {
@@ -421,13 +384,13 @@ pub fn serve(
     legs: Vec<(LegName, Driver)>,
     stop: &AtomicBool,
     ready: impl FnOnce(),
-) -> Result<Report, String> {
+) -> Result<Report, PlantError> {
     let mut ports = legs
         .into_iter()
         .map(|(leg, driver)| RealTimeLeg::new(node, leg, driver))
         .collect::<Result<Vec<_>, _>>()?;
     let Some(first) = ports.first() else {
-        return Err("no leg to serve".into());
+        return Err(PlantError::NoLegs);
     };
     let settings = *first.driver.settings();
     let (period, deadline) = (settings.period_ns(), settings.deadline_ns());

@@ -11,57 +11,17 @@ use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
 
-use super::names::{LegName, Services};
-use super::node::service_name;
-use super::{LOCKSTEP_VERSION, PlantParams, PlantRequest, PlantResponse, flags, kind, status};
-use crate::{Leg, Link, Plant, PlantConfig, State, Vec3};
+use quadleg_ipc::SetupError;
+use quadleg_ipc::node::service_name;
+use quadleg_ipc::params::leg_from;
+use quadleg_leg::{Leg, Plant, PlantConfig, State, Vec3};
+use quadleg_msgs::names::{LegName, Services};
+use quadleg_msgs::settings::lockstep::{BUFFER, IDLE_SPIN, MAX_NODES};
+use quadleg_msgs::{LOCKSTEP_VERSION, PlantRequest, PlantResponse, flags, kind, status};
 
-/// How long the plant keeps spinning after its last request before it sleeps on
-/// its wake-up events. Controllers that have been quiet longer notify it.
-pub const IDLE_SPIN: Duration = Duration::from_millis(20);
-
-/// Limits for the per-leg services: room for one plant, a few controllers and
-/// restarts whose stale ports are not yet cleaned.
-pub const MAX_NODES: usize = 16;
-pub const BUFFER: usize = 4;
+use crate::error::PlantError;
 
 type S = ipc::Service;
-
-/// The plant's numbers from a CONFIGURE request, checked.
-pub fn leg_from(params: &PlantParams) -> Result<(Leg, PlantConfig), String> {
-    let link = |i: usize| Link {
-        mass: params.mass[i],
-        length: params.length[i],
-        com: params.com[i],
-        inertia: params.inertia[i],
-    };
-    let leg = Leg {
-        links: [link(0), link(1), link(2)],
-        gravity: Vec3::from(params.gravity),
-    };
-    let config = PlantConfig {
-        substeps: params.substeps,
-        mass_uncertainty: params.mass_uncertainty,
-    };
-    leg.validate().map_err(|e| e.to_string())?;
-    config.validate().map_err(|e| e.to_string())?;
-    Ok((leg, config))
-}
-
-/// The CONFIGURE parameters for a nominal leg and plant configuration.
-pub fn params_of(leg: &Leg, config: &PlantConfig) -> PlantParams {
-    let pick = |f: fn(&Link) -> f64| [f(&leg.links[0]), f(&leg.links[1]), f(&leg.links[2])];
-    PlantParams {
-        mass: pick(|l| l.mass),
-        length: pick(|l| l.length),
-        com: pick(|l| l.com),
-        inertia: pick(|l| l.inertia),
-        gravity: [leg.gravity.x, leg.gravity.y, leg.gravity.z],
-        mass_uncertainty: config.mass_uncertainty,
-        substeps: config.substeps,
-        reserved: 0,
-    }
-}
 
 /// The plant-side state of one leg: what the requests have set up so far.
 #[derive(Default)]
@@ -157,14 +117,10 @@ pub struct LegServer {
     notify_controller: Notifier<S>,
 }
 
-fn err<E: core::fmt::Debug>(what: &str, service: &str) -> impl Fn(E) -> String {
-    move |e| format!("{what} {service}: {e:?}")
-}
-
 impl LegServer {
     /// Creates (or takes over from a dead plant) the leg's services. Returns the
     /// server and the listener of its wake-up event, for the caller's wait set.
-    pub fn new(node: &Node<S>, leg: LegName) -> Result<(Self, Listener<S>), String> {
+    pub fn new(node: &Node<S>, leg: LegName) -> Result<(Self, Listener<S>), PlantError> {
         let names = Services::of(&leg);
         let request_service = node
             .service_builder(&service_name(&names.request)?)
@@ -173,12 +129,14 @@ impl LegServer {
             .max_publishers(MAX_NODES)
             .subscriber_max_buffer_size(BUFFER)
             .open_or_create()
-            .map_err(err("cannot open", &names.request))?;
+            .map_err(SetupError::of("cannot open", &names.request))?;
         if request_service.dynamic_config().number_of_subscribers() > 0 {
-            return Err(format!(
-                "leg `{leg}` is already served by another plant process ({} has a subscriber)",
-                names.request
-            ));
+            return Err(PlantError::Busy {
+                leg,
+                what: "plant process",
+                service: names.request.clone(),
+                port: "subscriber",
+            });
         }
         let response_service = node
             .service_builder(&service_name(&names.response)?)
@@ -187,35 +145,35 @@ impl LegServer {
             .max_subscribers(MAX_NODES)
             .subscriber_max_buffer_size(BUFFER)
             .open_or_create()
-            .map_err(err("cannot open", &names.response))?;
+            .map_err(SetupError::of("cannot open", &names.response))?;
         let event = |name: &str| {
             node.service_builder(&service_name(name)?)
                 .event()
                 .max_nodes(MAX_NODES)
                 .open_or_create()
-                .map_err(err("cannot open", name))
+                .map_err(SetupError::of("cannot open", name))
         };
         let wake_service = event(&names.plant_wake)?;
         let controller_service = event(&names.controller_wake)?;
         let wake = wake_service
             .listener_builder()
             .create()
-            .map_err(err("cannot listen on", &names.plant_wake))?;
+            .map_err(SetupError::of("cannot listen on", &names.plant_wake))?;
         let server = Self {
             requests: request_service
                 .subscriber_builder()
                 .buffer_size(BUFFER)
                 .create()
-                .map_err(err("cannot subscribe to", &names.request))?,
+                .map_err(SetupError::of("cannot subscribe to", &names.request))?,
             responses: response_service
                 .publisher_builder()
                 .backpressure_strategy(BackpressureStrategy::DiscardData)
                 .create()
-                .map_err(err("cannot publish on", &names.response))?,
+                .map_err(SetupError::of("cannot publish on", &names.response))?,
             notify_controller: controller_service
                 .notifier_builder()
                 .create()
-                .map_err(err("cannot notify on", &names.controller_wake))?,
+                .map_err(SetupError::of("cannot notify on", &names.controller_wake))?,
             leg,
             state: LegState::default(),
         };
@@ -223,22 +181,22 @@ impl LegServer {
     }
 
     /// Answers every pending request; returns how many.
-    pub fn poll(&mut self) -> Result<usize, String> {
+    pub fn poll(&mut self) -> Result<usize, PlantError> {
         let mut served = 0;
         while let Some(sample) = self
             .requests
             .receive()
-            .map_err(|e| format!("receive on leg {}: {e:?}", self.leg))?
+            .map_err(PlantError::port(&self.leg, "cannot receive a request"))?
         {
             let req = *sample;
             drop(sample);
             let resp = self.state.handle(&req);
             self.responses
                 .loan_uninit()
-                .map_err(|e| format!("loan on leg {}: {e:?}", self.leg))?
+                .map_err(PlantError::port(&self.leg, "cannot loan a response"))?
                 .write_payload(resp)
                 .send()
-                .map_err(|e| format!("send on leg {}: {e:?}", self.leg))?;
+                .map_err(PlantError::port(&self.leg, "cannot send a response"))?;
             if req.flags & flags::NOTIFY != 0 {
                 // A stale controller may be gone already; that is not the plant's error.
                 let _ = self.notify_controller.notify();
@@ -257,7 +215,7 @@ pub fn serve(
     legs: &[LegName],
     stop: &AtomicBool,
     ready: impl FnOnce(),
-) -> Result<(), String> {
+) -> Result<(), PlantError> {
     let (mut servers, wakes): (Vec<_>, Vec<_>) = legs
         .iter()
         .map(|leg| LegServer::new(node, leg.clone()))
@@ -267,12 +225,12 @@ pub fn serve(
     let waitset = WaitSetBuilder::new()
         .signal_handling_mode(SignalHandlingMode::Disabled)
         .create::<S>()
-        .map_err(|e| format!("cannot create a wait set: {e:?}"))?;
+        .map_err(SetupError::of("cannot create", "a wait set"))?;
     let guards = wakes
         .iter()
         .map(|w| waitset.attach_notification(w))
         .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| format!("cannot attach a wake-up event: {e:?}"))?;
+        .map_err(SetupError::of("cannot attach", "a wake-up event"))?;
     ready();
     let mut last_request = Instant::now();
     while !stop.load(Ordering::Relaxed) {
@@ -289,7 +247,7 @@ pub fn serve(
                     |_| CallbackProgression::Continue,
                     Duration::from_millis(50),
                 )
-                .map_err(|e| format!("wait set: {e:?}"))?;
+                .map_err(SetupError::of("cannot wait on", "the wait set"))?;
             for w in &wakes {
                 let _ = w.try_wait(|_| {});
             }

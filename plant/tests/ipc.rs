@@ -6,13 +6,14 @@ use std::process::Command;
 use std::time::Duration;
 
 use iceoryx2::prelude::*;
-use quadleg_plant::ipc::client::{PlantLink, WaitPolicy};
-use quadleg_plant::ipc::error::LinkError;
-use quadleg_plant::ipc::names::{LegName, Services};
-use quadleg_plant::ipc::node::{Role, config};
-use quadleg_plant::ipc::server::{LegState, params_of};
-use quadleg_plant::ipc::{LOCKSTEP_VERSION, PlantRequest, kind, status};
-use quadleg_plant::{Leg, Plant, PlantConfig, Vec3};
+use quadleg_ipc::client::{PlantLink, WaitPolicy};
+use quadleg_ipc::error::LinkError;
+use quadleg_ipc::node::{Role, config};
+use quadleg_ipc::params::params_of;
+use quadleg_leg::{Leg, Plant, PlantConfig, Vec3};
+use quadleg_msgs::names::{LegName, Services};
+use quadleg_msgs::{LOCKSTEP_VERSION, PlantRequest, kind, status};
+use quadleg_plant::server::LegState;
 use quadleg_testkit::process::{PlantProcess, unique_leg};
 
 fn request(kind: u32) -> PlantRequest {
@@ -231,6 +232,28 @@ fn the_plant_process_serves_and_cleans_up_on_sigterm() {
     assert!(!exists, "the plant removed its services on exit");
 }
 
+/// Two plants for one leg would both answer it: the second is refused as busy,
+/// by variant, before it creates any port.
+#[test]
+fn a_second_plant_for_a_leg_is_refused_as_busy() {
+    use quadleg_plant::PlantError;
+    use quadleg_plant::server::LegServer;
+    let leg = LegName::new(&quadleg_testkit::process::unique_leg("busy")).unwrap();
+    let node = quadleg_ipc::node::node::<iceoryx2::prelude::ipc::Service>(
+        "quadleg-test-busy",
+        Role::Owner,
+    )
+    .unwrap();
+    let _first = LegServer::new(&node, leg.clone()).unwrap();
+    match LegServer::new(&node, leg.clone()) {
+        Err(PlantError::Busy {
+            leg: busy, what, ..
+        }) => assert_eq!((busy, what), (leg, "plant process")),
+        Err(other) => panic!("expected Busy, got {other}"),
+        Ok(_) => panic!("a second server for one leg was made"),
+    }
+}
+
 #[test]
 fn the_plant_rejects_bad_command_lines() {
     let out = Command::new(env!("CARGO_BIN_EXE_quadleg-plant"))
@@ -252,7 +275,7 @@ fn the_plant_rejects_bad_command_lines() {
 
 #[test]
 fn message_layouts_are_the_documented_ones() {
-    use quadleg_plant::ipc::{PlantParams, PlantResponse, Telemetry};
+    use quadleg_msgs::{PlantParams, PlantResponse, Telemetry};
     use std::mem::{offset_of, size_of};
     // docs/ipc.md gives these offsets to C, C++ and Python peers: keep them.
     assert_eq!(size_of::<PlantParams>(), 136);
@@ -306,15 +329,28 @@ fn message_layouts_are_the_documented_ones() {
     );
     use iceoryx2::prelude::ZeroCopySend;
     assert_eq!(
-        // SAFETY: type_name only reads the static name the derive wrote.
+        // SAFETY: type_name only reads the static name `message!` wrote.
         unsafe { PlantRequest::type_name() },
         "quadleg::PlantRequest.v1"
     );
     assert_eq!(
-        // SAFETY: type_name only reads the static name the derive wrote.
+        // SAFETY: type_name only reads the static name `message!` wrote.
         unsafe { PlantResponse::type_name() },
         "quadleg::PlantResponse.v1"
     );
-    // SAFETY: type_name only reads the static name the derive wrote.
+    // SAFETY: type_name only reads the static name `message!` wrote.
     assert_eq!(unsafe { Telemetry::type_name() }, "quadleg::Telemetry.v1");
+
+    // The name iceoryx2 sees is the layout's, for every message.
+    fn same<T: ZeroCopySend + quadleg_msgs::Layout>() {
+        // SAFETY: type_name only returns the static name `message!` wrote.
+        let name = unsafe { <T as ZeroCopySend>::type_name() };
+        assert_eq!(name, T::LAYOUT.type_name);
+    }
+    same::<PlantParams>();
+    same::<PlantRequest>();
+    same::<PlantResponse>();
+    same::<Telemetry>();
+    same::<quadleg_msgs::JointState>();
+    same::<quadleg_msgs::JointCommand>();
 }

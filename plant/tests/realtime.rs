@@ -1,10 +1,11 @@
 //! The real-time plant's logic (protocol 2) on a simulated clock: deadlines, holds,
 //! the watchdog, limits and rejected commands, with no wall-clock time involved.
 
-use quadleg_plant::ipc::realtime::{DEFAULT_DAMPING, Driver, Settings};
-use quadleg_plant::ipc::{JointCommand, JointState, REALTIME_VERSION, command_flags, state_status};
-use quadleg_plant::leg::nominal_initial_joints;
-use quadleg_plant::{Leg, Plant, PlantConfig, Vec3};
+use quadleg_leg::leg::nominal_initial_joints;
+use quadleg_leg::{Leg, Plant, PlantConfig, Vec3};
+use quadleg_msgs::{JointCommand, JointState, REALTIME_VERSION, command_flags, state_status};
+use quadleg_plant::PlantError;
+use quadleg_plant::realtime::{DEFAULT_DAMPING, Driver, Settings};
 
 const T: f64 = 1e-3;
 const T_NS: u64 = 1_000_000;
@@ -288,7 +289,26 @@ fn settings_are_checked() {
             "damping",
         ),
     ] {
-        let e = bad.validate().unwrap_err();
+        let PlantError::Settings(e) = bad.validate().unwrap_err() else {
+            panic!("{what}: not a settings error");
+        };
         assert!(e.contains(what), "{e}");
     }
+}
+
+/// A leg whose dynamics blow up says so once, as its own variant, and then holds
+/// its state: later periods close without an error and without moving.
+#[test]
+fn a_diverged_leg_is_an_error_of_its_own_and_then_holds() {
+    let mut d = driver(Settings {
+        torque_limit: [1e300; 3],
+        ..Settings::with_period(0.001)
+    });
+    match d.close_period(Some(&command(0, [1e300; 3]))) {
+        Err(PlantError::Diverged { k: 0, .. }) => {}
+        other => panic!("expected Diverged at k = 0, got {other:?}"),
+    }
+    let k = d.k();
+    assert_eq!(d.close_period(Some(&command(k, [0.0; 3]))), Ok(()));
+    assert_eq!(d.k(), k, "a diverged leg does not advance");
 }

@@ -9,11 +9,11 @@
 //! - foot = {3} · Trans_x(l3).
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
-use quadleg_plant::Leg;
+use quadleg_leg::Leg;
 
 /// The URDF's links, root first: the base frame {0}, the links {1}, {2}, {3}
 /// and the foot; and its revolute joints, in the order of q, q̇ and τ.
-pub use quadleg_plant::urdf::{JOINTS, LINKS};
+pub use quadleg_gen::urdf::{JOINTS, LINKS};
 
 /// The frame every point (p, p_d) is expressed in: {0}.
 pub const BASE: &str = LINKS[0];
@@ -73,8 +73,8 @@ pub fn link_transforms(leg: &Leg, q: &[f64; 3]) -> [LinkTransform; 4] {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use quadleg_plant::Vec3;
-    use quadleg_plant::kinematics::{Trig, arm_point, fk};
+    use quadleg_leg::Vec3;
+    use quadleg_leg::kinematics::{Trig, arm_point, fk};
 
     fn chain(ts: &[LinkTransform]) -> Isometry3<f64> {
         ts.iter()
@@ -117,7 +117,7 @@ mod tests {
     #[test]
     fn transforms_are_the_urdfs_joints() {
         let leg = Leg::default();
-        let robot = quadleg_plant::urdf::robot(&leg);
+        let robot = quadleg_gen::urdf::robot(&leg);
         let three = |s: &str| -> Vector3<f64> {
             let v: Vec<f64> = s.split_whitespace().map(|x| x.parse().unwrap()).collect();
             Vector3::new(v[0], v[1], v[2])

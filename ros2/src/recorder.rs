@@ -7,7 +7,9 @@ use std::io::{Seek, Write};
 pub use mcap::McapError;
 use mcap::records::MessageHeader;
 
-use crate::sample::{Encoder, LegSample, Topic, string_message};
+use quadleg_msgs::Telemetry;
+
+use crate::sample::{Encoder, Topic, string_message};
 use crate::schema::{self, MESSAGE_ENCODING, MessageType, SCHEMA_ENCODING};
 use crate::topics::{self, LegTopics};
 
@@ -101,7 +103,7 @@ impl<W: Write + Seek> Recorder<W> {
     }
 
     /// Writes the messages of `sample` of `leg`, logged and stamped at `time_ns`.
-    pub fn write(&mut self, leg: &str, sample: &LegSample, time_ns: u64) -> Result<(), McapError> {
+    pub fn write(&mut self, leg: &str, sample: &Telemetry, time_ns: u64) -> Result<(), McapError> {
         if !self.legs.contains_key(leg) {
             let names = LegTopics::of(leg);
             let mut channels = [0; Topic::ALL.len()];
@@ -176,11 +178,11 @@ mod tests {
         let n = 20_000u64;
         let start = std::time::Instant::now();
         for k in 0..n {
-            let s = LegSample {
+            let s = Telemetry {
                 tick: k,
                 seq: k,
                 q: [0.001 * k as f64, -3.0, 1.0],
-                ..LegSample::default()
+                ..Telemetry::default()
             };
             r.write("leg0", &s, k * 1_000_000).unwrap();
         }
@@ -206,10 +208,10 @@ mod tests {
         )
         .unwrap();
         for k in 0..10u64 {
-            let s = LegSample {
+            let s = Telemetry {
                 tick: k,
                 seq: k,
-                ..LegSample::default()
+                ..Telemetry::default()
             };
             r.write("leg0", &s, k * 1_000_000).unwrap();
             r.write("leg1", &s, k * 1_000_000).unwrap();

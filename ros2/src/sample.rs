@@ -1,35 +1,12 @@
-//! One telemetry sample as its ROS 2 messages, CDR-encoded.
+//! One telemetry record ([`Telemetry`], the contract's one sample type) as its
+//! ROS 2 messages, CDR-encoded.
 
-use quadleg_plant::Leg;
+use quadleg_leg::Leg;
+use quadleg_msgs::Telemetry;
 
 use crate::cdr::Cdr;
 use crate::frames::{self, BASE, JOINTS, LINKS};
 use crate::topics::LegTopics;
-
-/// One leg's sample at one control tick: the fields of a telemetry record
-/// (`quadleg::Telemetry.v1`, docs/ipc.md), without the iceoryx2 type, so the
-/// study can build it too.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct LegSample {
-    /// 1 = SMC, 2 = TJ, 3 = ATJ.
-    pub controller: u8,
-    /// The sample's number from 0 for its controller instance.
-    pub seq: u64,
-    /// The control tick k and its time t_k, s.
-    pub tick: u64,
-    pub t: f64,
-    pub q: [f64; 3],
-    pub qd: [f64; 3],
-    pub p: [f64; 3],
-    pub p_d: [f64; 3],
-    pub e: [f64; 3],
-    pub tau: [f64; 3],
-    pub kp: [f64; 3],
-    pub kd: [f64; 3],
-    pub rmse: [f64; 3],
-    pub rmse_norm: f64,
-    pub energy: f64,
-}
 
 /// Which of a sample's messages goes on which topic.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -99,7 +76,7 @@ impl Encoder {
     }
 
     /// The messages of `s`, stamped `stamp_ns`, in the order of [`Topic::ALL`].
-    pub fn encode(&mut self, s: &LegSample, stamp_ns: u64) -> [(Topic, &[u8]); 5] {
+    pub fn encode(&mut self, s: &Telemetry, stamp_ns: u64) -> [(Topic, &[u8]); 5] {
         let [js, foot, foot_d, metrics, tf] = &mut self.bufs;
         let base = &self.frames[0];
         debug_assert_eq!(LINKS[0], BASE);
@@ -122,7 +99,8 @@ impl Encoder {
         // quadleg_msgs/msg/LegMetrics.
         let mut c = Cdr::new(metrics);
         c.header(stamp_ns, base);
-        c.u8(s.controller);
+        // The message's controller is a uint8; a code beyond it is no controller (0).
+        c.u8(u8::try_from(s.controller).unwrap_or(0));
         c.u64(s.seq);
         c.u64(s.tick);
         c.f64(s.t);
@@ -167,7 +145,7 @@ mod tests {
 
     #[test]
     fn messages_of_one_sample() {
-        let s = LegSample {
+        let s = Telemetry {
             controller: 3,
             seq: 7,
             tick: 8,
@@ -175,7 +153,7 @@ mod tests {
             q: [0.1, -2.9, 1.2],
             tau: [1.0, 2.0, 3.0],
             p: [-0.6, 0.12, 0.05],
-            ..LegSample::default()
+            ..Telemetry::default()
         };
         let mut enc = Encoder::new("");
         let msgs = enc.encode(&s, 8_000_000);
@@ -203,7 +181,7 @@ mod tests {
     #[test]
     fn a_frame_prefix_names_every_frame() {
         let mut enc = Encoder::new("leg1/");
-        let msgs = enc.encode(&LegSample::default(), 0);
+        let msgs = enc.encode(&Telemetry::default(), 0);
         let tf = msgs[4].1;
         let text = String::from_utf8_lossy(tf);
         for l in LINKS {

@@ -10,8 +10,8 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
-use quadleg_plant::ipc::scheduling::{monotonic_ns, sleep_until, spin_until};
-use quadleg_plant::ipc::{JointState, state_status};
+use quadleg_ipc::scheduling::{monotonic_ns, sleep_until, spin_until};
+use quadleg_msgs::{JointState, state_status};
 
 use crate::error::{FmuError, RunError};
 use crate::faults::Faults;

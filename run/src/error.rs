@@ -8,8 +8,8 @@
 
 use std::path::PathBuf;
 
-use quadleg_plant::ipc::REALTIME_VERSION;
-use quadleg_plant::ipc::names::LegName;
+use quadleg_msgs::REALTIME_VERSION;
+use quadleg_msgs::names::LegName;
 
 use crate::runner::MAX_LEGS;
 
@@ -92,8 +92,15 @@ pub enum RunError {
         source: Box<FmuError>,
     },
     /// The iceoryx2 side: a node, a service or a port refused.
-    #[error("{0}")]
-    Ipc(String),
+    #[error(transparent)]
+    Ipc(#[from] quadleg_ipc::SetupError),
+    /// A port failed while running: receiving the states or sending a command.
+    #[error("leg `{leg}`: {action}: {detail}")]
+    Port {
+        leg: LegName,
+        action: &'static str,
+        detail: String,
+    },
     #[error("leg `{leg}`: another controller already sends commands on {service}")]
     SecondController { leg: LegName, service: String },
     #[error("stopped by a signal before the plant was found")]

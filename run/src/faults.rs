@@ -8,7 +8,7 @@
 mod injected {
     use std::time::Duration;
 
-    use quadleg_plant::ipc::scheduling::{monotonic_ns, sleep_until};
+    use quadleg_ipc::scheduling::{monotonic_ns, sleep_until};
 
     /// The hidden `--test-*` options.
     #[derive(clap::Args, Clone, Debug, Default)]

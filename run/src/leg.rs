@@ -5,12 +5,14 @@ use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
 use quadleg_fmi::fmi2::ffi::ValueReference;
-use quadleg_plant::ipc::Telemetry;
-use quadleg_plant::ipc::names::LegName;
-use quadleg_plant::ipc::realtime::RealTimeServices;
-use quadleg_plant::ipc::scheduling::monotonic_ns;
-use quadleg_plant::ipc::telemetry::{OUTPUT_VALUES, TelemetryPublisher, fmu_outputs};
-use quadleg_plant::ipc::{JointCommand, JointState, REALTIME_VERSION, command_flags};
+use quadleg_ipc::SetupError;
+use quadleg_ipc::realtime::RealTimeServices;
+use quadleg_ipc::scheduling::monotonic_ns;
+use quadleg_ipc::telemetry::TelemetryPublisher;
+use quadleg_msgs::Telemetry;
+use quadleg_msgs::names::LegName;
+use quadleg_msgs::telemetry::{OUTPUT_VALUES, fmu_outputs};
+use quadleg_msgs::{JointCommand, JointState, REALTIME_VERSION, command_flags};
 
 use crate::error::{FmuError, RunError};
 use crate::fmu::{Fmu, Slave};
@@ -102,21 +104,18 @@ impl<'a> ControlledLeg<'a> {
         }
         let services = RealTimeServices::open(node, &name).map_err(RunError::Ipc)?;
         let names = &services.names;
-        let err = |what: &str, service: &str, e: &dyn core::fmt::Debug| {
-            RunError::Ipc(format!("leg `{name}`: {what} {service}: {e:?}"))
-        };
         let states = services
             .states
             .subscriber_builder()
             .buffer_size(2)
             .create()
-            .map_err(|e| err("cannot subscribe to", &names.rt_state, &e))?;
+            .map_err(SetupError::of("cannot subscribe to", &names.rt_state))?;
         let commands = services
             .commands
             .publisher_builder()
             .backpressure_strategy(BackpressureStrategy::DiscardData)
             .create()
-            .map_err(|e| err("cannot publish on", &names.rt_command, &e))?;
+            .map_err(SetupError::of("cannot publish on", &names.rt_command))?;
         if services.commands.dynamic_config().number_of_publishers() > 1 {
             return Err(RunError::SecondController {
                 leg: name,
@@ -127,7 +126,7 @@ impl<'a> ControlledLeg<'a> {
             .wake
             .listener_builder()
             .create()
-            .map_err(|e| err("cannot listen on", &names.rt_wake, &e))?;
+            .map_err(SetupError::of("cannot listen on", &names.rt_wake))?;
         Ok(Self {
             name,
             slave,
@@ -151,7 +150,7 @@ impl<'a> ControlledLeg<'a> {
         while let Some(sample) = self
             .states
             .receive()
-            .map_err(|e| RunError::Ipc(format!("leg `{}`: states: {e:?}", self.name)))?
+            .map_err(|e| self.port_failed("cannot receive the states", &e))?
         {
             let s = *sample;
             if s.version != REALTIME_VERSION {
@@ -168,18 +167,20 @@ impl<'a> ControlledLeg<'a> {
         Ok(fresh)
     }
 
+    fn port_failed(&self, action: &'static str, e: &dyn core::fmt::Debug) -> RunError {
+        RunError::Port {
+            leg: self.name.clone(),
+            action,
+            detail: format!("{e:?}"),
+        }
+    }
+
     /// Sends the command for period `state.k`; returns when it was sent.
     pub fn send(&self, state: &JointState, tau: [f64; 3], flags: u32) -> Result<u64, RunError> {
-        let failed = |what: &str, e: &dyn core::fmt::Debug| {
-            RunError::Ipc(format!(
-                "leg `{}`: cannot {what} a command: {e:?}",
-                self.name
-            ))
-        };
         let sample = self
             .commands
             .loan_uninit()
-            .map_err(|e| failed("loan", &e))?;
+            .map_err(|e| self.port_failed("cannot loan a command", &e))?;
         let sent_ns = monotonic_ns();
         let sample = sample.write_payload(JointCommand {
             version: REALTIME_VERSION,
@@ -189,7 +190,9 @@ impl<'a> ControlledLeg<'a> {
             state_stamp_ns: state.stamp_ns,
             sent_ns,
         });
-        sample.send().map_err(|e| failed("send", &e))?;
+        sample
+            .send()
+            .map_err(|e| self.port_failed("cannot send a command", &e))?;
         Ok(sent_ns)
     }
 
@@ -199,12 +202,14 @@ impl<'a> ControlledLeg<'a> {
         let mut v = [0.0; OUTPUT_VALUES];
         let read = self.slave.get_reals(&vrs.telemetry, &mut v);
         let sent = read.map_err(|e| e.to_string()).and_then(|()| {
-            self.telemetry.publish(Telemetry::from_outputs(
-                self.controller,
-                state.k,
-                state.t,
-                &v,
-            ))
+            self.telemetry
+                .publish(Telemetry::from_outputs(
+                    self.controller,
+                    state.k,
+                    state.t,
+                    &v,
+                ))
+                .map_err(|e| e.to_string())
         });
         if let Err(e) = sent {
             if self.telemetry_failures == 0 {

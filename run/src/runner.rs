@@ -10,10 +10,10 @@ use std::time::Duration;
 use iceoryx2::prelude::*;
 use quadleg_core::port::PlantMode;
 use quadleg_fmi::Enumeration;
-use quadleg_plant::ipc::names::LegName;
-use quadleg_plant::ipc::node::{self, Role};
-use quadleg_plant::ipc::scheduling::{self, monotonic_ns};
-use quadleg_plant::ipc::{JointState, state_status};
+use quadleg_ipc::node::{self, Role};
+use quadleg_ipc::scheduling::{self, monotonic_ns};
+use quadleg_msgs::names::LegName;
+use quadleg_msgs::{JointState, state_status};
 use serde_json::json;
 
 use crate::control_loop::{ControlLoop, Schedule};

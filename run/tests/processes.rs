@@ -15,10 +15,12 @@ use std::time::{Duration, Instant};
 
 use iceoryx2::prelude::*;
 use quadleg_core::{ClosedLoop, Config, ControllerKind};
-use quadleg_plant::ipc::names::LegName;
-use quadleg_plant::ipc::node::{Role, node};
-use quadleg_plant::ipc::realtime::{DEFAULT_DAMPING, RealTimeServices, STATE_BUFFER};
-use quadleg_plant::ipc::{JointState, state_status};
+use quadleg_ipc::node::{Role, node};
+use quadleg_ipc::realtime::RealTimeServices;
+use quadleg_msgs::names::LegName;
+use quadleg_msgs::settings::realtime::STATE_BUFFER;
+use quadleg_msgs::{JointState, state_status};
+use quadleg_plant::realtime::DEFAULT_DAMPING;
 use quadleg_testkit::process::{PlantProcess, sibling_binary, unique_leg};
 
 const RUN: &str = env!("CARGO_BIN_EXE_quadleg-run");
@@ -544,13 +546,12 @@ fn four_legs_run_in_one_loop_and_the_fmus_telemetry_flows_beside_the_runners_nod
     let _plant = plant(&names, &[]);
     // A telemetry reader: the FMU's own iceoryx2 node, in the runner's process.
     let node = node::<ipc::Service>("telemetry-reader", Role::Guest).unwrap();
-    let telemetry =
-        quadleg_plant::ipc::telemetry::open_service(&node, &LegName::new(&legs[3]).unwrap())
-            .unwrap()
-            .subscriber_builder()
-            .buffer_size(quadleg_plant::ipc::telemetry::SUBSCRIBER_BUFFER)
-            .create()
-            .unwrap();
+    let telemetry = quadleg_ipc::telemetry::open_service(&node, &LegName::new(&legs[3]).unwrap())
+        .unwrap()
+        .subscriber_builder()
+        .buffer_size(quadleg_msgs::settings::telemetry::SUBSCRIBER_BUFFER)
+        .create()
+        .unwrap();
     let stats = temp("quad.json");
     let mut child = runner(
         &names,

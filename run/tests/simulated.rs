@@ -6,10 +6,10 @@
 use quadleg_core::port::PlantMode;
 use quadleg_core::{ClosedLoop, Config, ControllerKind};
 use quadleg_fmi::Enumeration;
-use quadleg_plant::ipc::realtime::{Driver, Settings};
-use quadleg_plant::ipc::{JointCommand, REALTIME_VERSION};
-use quadleg_plant::leg::nominal_initial_joints;
-use quadleg_plant::{Leg, PlantConfig};
+use quadleg_leg::leg::nominal_initial_joints;
+use quadleg_leg::{Leg, PlantConfig};
+use quadleg_msgs::{JointCommand, REALTIME_VERSION};
+use quadleg_plant::realtime::{Driver, Settings};
 use quadleg_testkit::host::{Instance, vr};
 
 const T: f64 = 1e-3;

@@ -326,7 +326,7 @@ fn partial_scenarios_keep_every_default() {
     assert_eq!(s.model.smc.lambda, Scenario::default().model.smc.lambda);
     assert_eq!(s.controllers.len(), 3);
     let s = Scenario::from_toml("[[model.leg.links]]\nmass = 0.2\n", "t").unwrap();
-    let table_i = quadleg_plant::Leg::default().links;
+    let table_i = quadleg_leg::Leg::default().links;
     assert_eq!(s.model.leg.links[0].mass, 0.2);
     assert_eq!(s.model.leg.links[0].length, table_i[0].length);
     assert_eq!(s.model.leg.links[1..], table_i[1..]);

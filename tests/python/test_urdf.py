@@ -1,4 +1,4 @@
-"""The leg's URDF (urdf/quadleg_leg.urdf, generated from plant/src/leg.rs) checked
+"""The leg's URDF (urdf/quadleg_leg.urdf, generated from leg/src/leg.rs) checked
 with real tools: urdfdom's check_urdf accepts it, Pinocchio loads it, and at 20
 seeded random q its foot position, joint-space mass matrix and gravity torques
 equal the project's own FK, M and G, which `quadleg-leg terms` computes with the
@@ -23,7 +23,7 @@ SEED = 12
 
 def project_terms(qs):
     """FK, M and G from the Rust model at each q, and the leg they are of."""
-    assert LEG.is_file(), f"{LEG} is missing: cargo build --release -p quadleg-plant --bins"
+    assert LEG.is_file(), f"{LEG} is missing: cargo build --release -p quadleg-gen --bins"
     out = subprocess.run(
         [str(LEG), "terms"],
         input=json.dumps({"q": [list(map(float, q)) for q in qs]}),

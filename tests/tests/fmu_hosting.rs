@@ -3,7 +3,7 @@
 //! because it changes the process's working directory.
 
 use iceoryx2::prelude::{FilePath, SemanticString};
-use quadleg_plant::ipc::names::LegName;
+use quadleg_msgs::names::LegName;
 use quadleg_testkit::host::Instance;
 use quadleg_testkit::process::{PlantProcess, sibling_binary, unique_leg};
 

@@ -16,8 +16,8 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use quadleg::model::LegController;
 use quadleg_fmi::{Causality, Model, Value};
-use quadleg_plant::ipc::names::LegName;
-use quadleg_plant::ipc::node::{Role, node, service_name};
+use quadleg_ipc::node::{Role, node, service_name};
+use quadleg_msgs::names::LegName;
 use quadleg_testkit::host::{Instance, vr};
 use quadleg_testkit::process::{PlantProcess, sibling_binary, unique_leg};
 

@@ -7,12 +7,11 @@ use std::time::{Duration, Instant};
 
 use iceoryx2::prelude::*;
 use quadleg_fmi::fmi2::ffi::Status;
-use quadleg_plant::ipc::Telemetry;
-use quadleg_plant::ipc::names::{LegName, Services};
-use quadleg_plant::ipc::node::{Role, node, service_name};
-use quadleg_plant::ipc::telemetry::{
-    SUBSCRIBER_BUFFER, open_service, shortfall, subscriber_buffer,
-};
+use quadleg_ipc::node::{Role, node, service_name};
+use quadleg_ipc::telemetry::{open_service, shortfall, subscriber_buffer};
+use quadleg_msgs::Telemetry;
+use quadleg_msgs::names::{LegName, Services};
+use quadleg_msgs::settings::telemetry::SUBSCRIBER_BUFFER;
 use quadleg_testkit::host::{Instance, vr};
 use quadleg_testkit::process::{PlantProcess, sibling_binary};
 
@@ -129,7 +128,7 @@ fn every_tick_arrives_in_order_with_the_fmus_values() {
         assert_eq!((t.seq, t.tick), (i as u64, i as u64 + 1), "no gaps");
         assert_eq!(
             (t.version, t.controller),
-            (quadleg_plant::ipc::TELEMETRY_VERSION, 3)
+            (quadleg_msgs::TELEMETRY_VERSION, 3)
         );
         assert_eq!(
             &as_row(t),

@@ -171,8 +171,6 @@ fn selection(platform: Platform) -> &'static [&'static str] {
             "quadleg-plant",
             "-p",
             "quadleg-run",
-            // The plant's default `urdf` is not what the FMU links.
-            "--no-default-features",
             "--lib",
             "--tests",
             "--bin",
@@ -191,7 +189,6 @@ fn selection(platform: Platform) -> &'static [&'static str] {
             "quadleg-testkit",
             "-p",
             "quadleg-plant",
-            "--no-default-features",
             "--lib",
             "--bin",
             "quadleg-fmi-host",

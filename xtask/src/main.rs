@@ -156,7 +156,48 @@ fn test() -> Result {
         )
         .env("QUADLEG_RUN", target.join("release").join("quadleg-run"))
         .env("QUADLEG_ZENOHD", zenohd)
-        .env("QUADLEG_PLATFORMS", platforms::describe(&hosts, &robot)))
+        .env("QUADLEG_PLATFORMS", platforms::describe(&hosts, &robot)))?;
+    no_rebuilds()
+}
+
+/// After everything `test` built, a plain `cargo build --release` and `cargo
+/// test --release` compile no dependency again: every command resolves the same
+/// features for what it shares with the others (docs/architecture.md,
+/// "Features"). Only the workspace's own crates may compile, where a test turns
+/// on a feature of its own crate (the runner's fault injection).
+fn no_rebuilds() -> Result {
+    for args in [
+        &["build", "--release"][..],
+        &["test", "--release", "--no-run"],
+    ] {
+        let shown = format!("cargo {}", args.join(" "));
+        eprintln!("xtask: $ {shown} (must compile no dependency)");
+        let out = cargo()
+            .args(args)
+            .output()
+            .map_err(|e| format!("cannot start {shown}: {e}"))?;
+        let log = String::from_utf8_lossy(&out.stderr);
+        if !out.status.success() {
+            return Err(format!("{shown} failed ({}):\n{log}", out.status));
+        }
+        let deps = dependencies_compiled(&log);
+        if !deps.is_empty() {
+            return Err(format!(
+                "{shown} after the test's builds compiled dependencies again, so two commands resolve different features: {}",
+                deps.join(", ")
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The dependencies a cargo log says it compiled: `Compiling name vX` lines
+/// without the `(path)` that cargo shows for the workspace's own crates.
+fn dependencies_compiled(log: &str) -> Vec<&str> {
+    log.lines()
+        .filter_map(|l| l.trim_start().strip_prefix("Compiling "))
+        .filter(|c| !c.contains(" ("))
+        .collect()
 }
 
 /// Builds the binaries the Python tests start (`quadleg-plant`, `quadleg-bridge`,
@@ -191,7 +232,7 @@ fn generate() -> Result {
             "test",
             "--release",
             "--package",
-            "quadleg-plant",
+            "quadleg-gen",
             "--test",
             "contracts",
             "--test",
@@ -348,4 +389,17 @@ fn fmu(platforms: &[Platform]) -> Result<PathBuf> {
     ssp::write(&root(), &built)?;
     fmi3::write(&root(), &built)?;
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn a_dependency_is_a_compiled_crate_without_a_path() {
+        let log = "   Compiling zenoh v1.10.2\n   Compiling quadleg-run v0.1.0 (/w/run)\n    Finished `release` profile\n   Compiling libc v0.2.180\n";
+        assert_eq!(
+            super::dependencies_compiled(log),
+            ["zenoh v1.10.2", "libc v0.2.180"]
+        );
+        assert!(super::dependencies_compiled("    Finished `release`").is_empty());
+    }
 }

@@ -3,7 +3,7 @@
 //! A scenario file overrides any subset of these fields; unknown keys are errors,
 //! and [`Config::validate`] rejects NaN, infinities and out-of-range values by name.
 
-use quadleg_plant::{Leg, PlantConfig, Vec3};
+use quadleg_leg::{Leg, PlantConfig, Vec3};
 use serde::{Deserialize, Serialize};
 
 use crate::Error;
@@ -44,7 +44,7 @@ impl Default for Config {
         Self {
             control_period: 1e-3,
             io_delay: 0,
-            initial_deviation: Vec3::from(quadleg_plant::leg::NOMINAL_DEVIATION),
+            initial_deviation: Vec3::from(quadleg_leg::leg::NOMINAL_DEVIATION),
             leg: Leg::default(),
             plant: PlantConfig::default(),
             path: PathConfig::default(),
@@ -80,7 +80,7 @@ pub struct PathConfig {
 impl Default for PathConfig {
     fn default() -> Self {
         Self {
-            start: Vec3::from(quadleg_plant::leg::NOMINAL_START),
+            start: Vec3::from(quadleg_leg::leg::NOMINAL_START),
             lift_direction: Vec3::x(),
             step_direction: Vec3::z(),
             step_length: 0.20,

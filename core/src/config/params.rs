@@ -10,7 +10,7 @@
 use std::fmt::Write as _;
 
 use quadleg_fmi::{Bound, Range};
-use quadleg_plant::{Link, PlantConfig, Vec3};
+use quadleg_leg::{Link, PlantConfig, Vec3};
 
 use super::Config;
 

@@ -1,7 +1,7 @@
 //! Adaptive transpose Jacobian (paper eqs. 16–25, read per axis; docs/model.md §4).
 
-use quadleg_plant::kinematics::{fk, jacobian};
-use quadleg_plant::{Leg, Vec3};
+use quadleg_leg::kinematics::{fk, jacobian};
+use quadleg_leg::{Leg, Vec3};
 use serde::{Deserialize, Serialize};
 
 use super::reference_model::ReferenceModel;

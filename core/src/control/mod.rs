@@ -11,7 +11,7 @@ mod tj;
 use std::fmt;
 use std::str::FromStr;
 
-use quadleg_plant::Vec3;
+use quadleg_leg::Vec3;
 use serde::{Deserialize, Serialize};
 
 pub use atj::{AdaptiveGains, Atj};

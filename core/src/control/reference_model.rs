@@ -2,7 +2,7 @@
 //! one per Cartesian axis, discretised exactly for a zero-order-hold input.
 
 use nalgebra::{Matrix2, Matrix3, Vector2};
-use quadleg_plant::Vec3;
+use quadleg_leg::Vec3;
 use serde::{Deserialize, Serialize};
 
 /// x_{k+1} = Φ x_k + Γ u_k for the state x = (position, velocity) of each axis.

@@ -1,8 +1,8 @@
 //! Sliding mode control in joint space (paper eqs. 3–11; docs/model.md §4).
 
-use quadleg_plant::dynamics::inverse_dynamics;
-use quadleg_plant::kinematics::{ik_near, jacobian, jdot_qdot};
-use quadleg_plant::{Leg, Vec3};
+use quadleg_leg::dynamics::inverse_dynamics;
+use quadleg_leg::kinematics::{ik_near, jacobian, jdot_qdot};
+use quadleg_leg::{Leg, Vec3};
 use serde::{Deserialize, Serialize};
 
 use super::{Command, Controller};

@@ -1,7 +1,7 @@
 //! Transpose Jacobian control (paper eq. 12): model-free, no gravity compensation.
 
-use quadleg_plant::kinematics::{fk, jacobian};
-use quadleg_plant::{Leg, Mat3, Vec3};
+use quadleg_leg::kinematics::{fk, jacobian};
+use quadleg_leg::{Leg, Mat3, Vec3};
 use serde::{Deserialize, Serialize};
 
 use super::{Command, Controller};

@@ -6,12 +6,13 @@ use std::fmt;
 use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
 use std::time::Duration;
 
-use quadleg_plant::ipc::Telemetry;
-use quadleg_plant::ipc::client::{PlantLink, WaitPolicy};
-use quadleg_plant::ipc::names::LegName;
-use quadleg_plant::ipc::server::params_of;
-use quadleg_plant::ipc::telemetry::TelemetryPublisher;
-use quadleg_plant::{State, Vec3};
+use quadleg_ipc::TelemetryError;
+use quadleg_ipc::client::{PlantLink, WaitPolicy};
+use quadleg_ipc::params::params_of;
+use quadleg_ipc::telemetry::TelemetryPublisher;
+use quadleg_leg::{State, Vec3};
+use quadleg_msgs::Telemetry;
+use quadleg_msgs::names::LegName;
 use serde::{Deserialize, Serialize};
 
 use super::View;
@@ -99,12 +100,12 @@ pub fn lock<T: ?Sized>(m: &Mutex<T>) -> MutexGuard<'_, T> {
 /// Where telemetry samples go: the iceoryx2 publisher, or in tests a stand-in that
 /// fails on purpose, since iceoryx2 gives no way to make a send fail on demand.
 pub trait TelemetrySink: Send {
-    fn publish(&mut self, sample: Telemetry) -> Result<(), String>;
+    fn publish(&mut self, sample: Telemetry) -> Result<(), TelemetryError>;
 }
 
 impl TelemetrySink for TelemetryPublisher {
     #[inline]
-    fn publish(&mut self, sample: Telemetry) -> Result<(), String> {
+    fn publish(&mut self, sample: Telemetry) -> Result<(), TelemetryError> {
         TelemetryPublisher::publish(self, sample)
     }
 }
@@ -131,7 +132,7 @@ impl Links {
             spin: Duration::from_secs_f64(shm.spin),
             timeout: Duration::from_secs_f64(shm.timeout),
         };
-        quadleg_plant::ipc::node::quiet_logs();
+        quadleg_ipc::node::quiet_logs();
         let link = PlantLink::connect(&leg, wait).map_err(|e| e.to_string())?;
         self.plant = Some(Arc::new(Mutex::new(link)));
         Ok(())
@@ -156,7 +157,7 @@ impl Links {
             return Ok(None);
         }
         let leg = LegName::new(&shm.leg)?;
-        let publisher = TelemetryPublisher::new(&leg)?;
+        let publisher = TelemetryPublisher::new(&leg).map_err(|e| e.to_string())?;
         let note = publisher.note().map(str::to_owned);
         let publisher: Arc<Mutex<dyn TelemetrySink>> = Arc::new(Mutex::new(publisher));
         self.telemetry = Some(publisher);
@@ -166,28 +167,11 @@ impl Links {
     /// Publishes the outputs after a tick. Telemetry never stops the control loop:
     /// a failed send is reported for the caller to count, never retried.
     #[inline]
-    pub fn publish(&self, view: &View, controller: ControllerKind) -> Result<(), String> {
+    pub fn publish(&self, view: &View, controller: ControllerKind) -> Result<(), TelemetryError> {
         let Some(publisher) = &self.telemetry else {
             return Ok(());
         };
-        let s = &view.sample;
-        let sample = Telemetry {
-            controller: controller.code() as u32,
-            tick: s.k,
-            t: s.t,
-            q: s.q.into(),
-            qd: s.qd.into(),
-            p: s.p.into(),
-            p_d: s.p_d.into(),
-            e: s.e.into(),
-            tau: s.tau.into(),
-            kp: s.kp.into(),
-            kd: s.kd.into(),
-            rmse: view.summary.rmse.into(),
-            rmse_norm: view.summary.rmse_norm,
-            energy: view.summary.energy,
-            ..Telemetry::default()
-        };
+        let sample = quadleg_core::telemetry::record(controller, &view.sample, &view.summary);
         lock(publisher).publish(sample)
     }
 }

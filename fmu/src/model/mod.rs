@@ -8,8 +8,9 @@ pub mod docs;
 pub mod links;
 pub mod variables;
 
-use quadleg_plant::kinematics::fk;
-use quadleg_plant::{Plant, State, Vec3};
+use quadleg_fmi::fmi2::Describe as _;
+use quadleg_leg::kinematics::fk;
+use quadleg_leg::{Plant, State, Vec3};
 use serde::{Deserialize, Serialize};
 
 use quadleg_core::fmu::ticks_in_step;
@@ -309,7 +310,7 @@ mod tests {
     use std::sync::{Arc, Mutex};
 
     use quadleg_fmi::{Log, Model};
-    use quadleg_plant::ipc::Telemetry;
+    use quadleg_msgs::Telemetry;
 
     use super::LegController;
     use super::links::TelemetrySink;
@@ -317,8 +318,8 @@ mod tests {
     struct Broken;
 
     impl TelemetrySink for Broken {
-        fn publish(&mut self, _: Telemetry) -> Result<(), String> {
-            Err("telemetry send failed: ExceedsMaxLoans".into())
+        fn publish(&mut self, _: Telemetry) -> Result<(), quadleg_ipc::TelemetryError> {
+            Err(quadleg_ipc::TelemetryError::Send("ExceedsMaxLoans".into()))
         }
     }
 

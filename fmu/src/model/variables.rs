@@ -9,8 +9,8 @@
 use std::sync::OnceLock;
 
 use quadleg_fmi::{Access, Bound, Causality, EnumType, ModelInfo, Range, Value, Variable};
-use quadleg_plant::Vec3;
-use quadleg_plant::ipc::LegName;
+use quadleg_leg::Vec3;
+use quadleg_msgs::LegName;
 
 use super::links::ShmSettings;
 use super::{LegController, PlantMode, View};

@@ -10,9 +10,9 @@
 use std::io::Read;
 use std::process::ExitCode;
 
-use quadleg_plant::dynamics::{gravity, mass_matrix};
-use quadleg_plant::kinematics::fk;
-use quadleg_plant::{Leg, Vec3};
+use quadleg_leg::dynamics::{gravity, mass_matrix};
+use quadleg_leg::kinematics::fk;
+use quadleg_leg::{Leg, Vec3};
 use serde::{Deserialize, Serialize};
 
 const USAGE: &str = "usage: quadleg-leg terms < {\"q\": [[q1, q2, q3], ...]}
@@ -54,7 +54,7 @@ fn terms(leg: &Leg, q: [f64; 3]) -> Terms {
 fn run(command: &str) -> Result<String, String> {
     let leg = Leg::default();
     match command {
-        "urdf" => Ok(quadleg_plant::urdf::urdf(&leg)),
+        "urdf" => Ok(quadleg_gen::urdf::urdf(&leg)),
         "terms" => {
             let mut input = String::new();
             std::io::stdin()

@@ -10,10 +10,12 @@ use std::sync::atomic::AtomicBool;
 
 use clap::Parser;
 use iceoryx2::prelude::ipc;
-use quadleg_plant::ipc::realtime::{self, Driver, Settings};
-use quadleg_plant::ipc::{LegName, node, scheduling, server};
-use quadleg_plant::leg::nominal_initial_joints;
-use quadleg_plant::{Leg, PlantConfig, Vec3};
+use quadleg_ipc::{node, scheduling};
+use quadleg_leg::leg::nominal_initial_joints;
+use quadleg_leg::{Leg, PlantConfig, Vec3};
+use quadleg_msgs::LegName;
+use quadleg_plant::realtime::{self, Driver, Settings};
+use quadleg_plant::{PlantError, server};
 
 #[derive(Parser)]
 #[command(
@@ -73,7 +75,7 @@ fn main() -> ExitCode {
     }
 }
 
-fn settings(cli: &Cli) -> Result<Settings, String> {
+fn settings(cli: &Cli) -> Result<Settings, PlantError> {
     let mut s = Settings::with_period(cli.period);
     if let Some(d) = cli.deadline {
         s.deadline = d;
@@ -86,10 +88,10 @@ fn settings(cli: &Cli) -> Result<Settings, String> {
         Some(&[l]) => s.torque_limit = [l; 3],
         Some(&[a, b, c]) => s.torque_limit = [a, b, c],
         Some(other) => {
-            return Err(format!(
+            return Err(PlantError::Settings(format!(
                 "--torque-limit takes one value or three, not {}",
                 other.len()
-            ));
+            )));
         }
     }
     s.damping = cli.damping;
@@ -97,13 +99,17 @@ fn settings(cli: &Cli) -> Result<Settings, String> {
     Ok(s)
 }
 
-fn run(cli: &Cli) -> Result<(), String> {
+/// What the process reports before it exits: the plant's own errors, or one of
+/// its arguments.
+type Failure = Box<dyn std::error::Error>;
+
+fn run(cli: &Cli) -> Result<(), Failure> {
     node::quiet_logs();
     let mut legs = Vec::new();
     for name in &cli.legs {
         let leg = LegName::new(name)?;
         if legs.contains(&leg) {
-            return Err(format!("leg `{leg}` is named twice"));
+            return Err(format!("leg `{leg}` is named twice").into());
         }
         legs.push(leg);
     }
@@ -140,11 +146,11 @@ fn serve_realtime(
     settings: Settings,
     stop: &AtomicBool,
     names: &str,
-) -> Result<(), String> {
+) -> Result<(), Failure> {
     let leg = Leg::default();
     let q0 = match cli.q0.as_deref() {
         Some(&[a, b, c]) => Vec3::new(a, b, c),
-        _ => nominal_initial_joints(&leg).map_err(|e| e.to_string())?,
+        _ => nominal_initial_joints(&leg)?,
     };
     let drivers = legs
         .into_iter()

@@ -10,8 +10,8 @@ use std::sync::Once;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use quadleg_plant::Leg;
-use quadleg_plant::kinematics::{Trig, arm_point};
+use quadleg_leg::Leg;
+use quadleg_leg::kinematics::{Trig, arm_point};
 
 use super::results::Run;
 use super::runner::Study;
@@ -670,7 +670,7 @@ fn sweep_figure(study: &Study, sweep: Sweep) -> Figure {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use quadleg_plant::kinematics::fk;
+    use quadleg_leg::kinematics::fk;
 
     /// The sticks join where the model's joints are: link 1 is l1 long, link 2 l2,
     /// link 3 l3, and the last point is the project's FK.

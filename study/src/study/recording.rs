@@ -12,9 +12,10 @@ use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
 use quadleg_core::metrics::Metrics;
-use quadleg_plant::Vec3;
+use quadleg_leg::Vec3;
+use quadleg_msgs::Telemetry;
 use quadleg_ros2::topics::STUDY_LEG;
-use quadleg_ros2::{LegSample, Options, Recorder};
+use quadleg_ros2::{Options, Recorder};
 
 use super::results::Run;
 use crate::Error;
@@ -28,8 +29,8 @@ pub fn mcap_path(csv: &str) -> PathBuf {
 /// run's: the metrics are replayed tick by tick in the closed loop's order
 /// (observe t_k, then the torque held over the next period), so they are its
 /// numbers bit for bit.
-pub fn samples(run: &Run, io_delay: u32) -> impl Iterator<Item = LegSample> + '_ {
-    let controller = run.record.controller.code() as u8;
+pub fn samples(run: &Run, io_delay: u32) -> impl Iterator<Item = Telemetry> + '_ {
+    let controller = run.record.controller;
     let mut metrics = Metrics::default();
     let mut previous: Option<&quadleg_core::Sample> = None;
     run.samples.iter().map(move |s| {
@@ -45,23 +46,15 @@ pub fn samples(run: &Run, io_delay: u32) -> impl Iterator<Item = LegSample> + '_
         };
         metrics.apply(&applied);
         previous = Some(s);
-        LegSample {
-            controller,
-            seq: s.k,
-            tick: s.k,
-            t: s.t,
-            q: s.q.into(),
-            qd: s.qd.into(),
-            p: s.p.into(),
-            p_d: s.p_d.into(),
-            e: s.e.into(),
-            tau: held.0.into(),
-            kp: held.1.into(),
-            kd: held.2.into(),
-            rmse: summary.rmse.into(),
-            rmse_norm: summary.rmse_norm,
-            energy: summary.energy,
-        }
+        // The FMU outputs at t_k the torque and gains held over the period
+        // before it, beside the metrics so far.
+        let outputs = quadleg_core::Sample {
+            tau: held.0,
+            kp: held.1,
+            kd: held.2,
+            ..*s
+        };
+        quadleg_core::telemetry::record(controller, &outputs, &summary)
     })
 }
 

@@ -2,7 +2,7 @@
 
 use std::path::Path as FsPath;
 
-use quadleg_plant::Vec3;
+use quadleg_leg::Vec3;
 use serde::{Deserialize, Serialize};
 
 use crate::Error;
