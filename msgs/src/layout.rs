@@ -49,11 +49,29 @@ pub trait Element {
 
     /// Appends the field's bytes as `docs/ipc.md` lays them out: little endian.
     fn write_le(&self, out: &mut Vec<u8>);
+
+    /// The field's value, for a reader that shows it (the bridge's status).
+    fn value(&self) -> Value<'_>;
+}
+
+/// One field's value, as [`Element::value`] reads it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Value<'a> {
+    U32(u32),
+    U64(u64),
+    /// A scalar `f64` (one value) or a vector.
+    F64(&'a [f64]),
+    /// A nested message.
+    Nested,
 }
 
 impl Element for u32 {
     const SCALAR: Scalar = Scalar::U32;
     const COUNT: usize = 1;
+
+    fn value(&self) -> Value<'_> {
+        Value::U32(*self)
+    }
 
     fn write_le(&self, out: &mut Vec<u8>) {
         out.extend_from_slice(&self.to_le_bytes());
@@ -64,6 +82,10 @@ impl Element for u64 {
     const SCALAR: Scalar = Scalar::U64;
     const COUNT: usize = 1;
 
+    fn value(&self) -> Value<'_> {
+        Value::U64(*self)
+    }
+
     fn write_le(&self, out: &mut Vec<u8>) {
         out.extend_from_slice(&self.to_le_bytes());
     }
@@ -72,6 +94,10 @@ impl Element for u64 {
 impl Element for f64 {
     const SCALAR: Scalar = Scalar::F64;
     const COUNT: usize = 1;
+
+    fn value(&self) -> Value<'_> {
+        Value::F64(core::slice::from_ref(self))
+    }
 
     fn f64s_mut(&mut self) -> &mut [f64] {
         core::slice::from_mut(self)
@@ -85,6 +111,10 @@ impl Element for f64 {
 impl<const N: usize> Element for [f64; N] {
     const SCALAR: Scalar = Scalar::F64;
     const COUNT: usize = N;
+
+    fn value(&self) -> Value<'_> {
+        Value::F64(self)
+    }
 
     fn f64s_mut(&mut self) -> &mut [f64] {
         self
@@ -202,6 +232,21 @@ macro_rules! message {
             /// endian, field by field: the same bytes on any host.
             pub fn write_le(&self, out: &mut Vec<u8>) {
                 $( $crate::layout::Element::write_le(&self.$field, out); )*
+            }
+
+            /// Calls `f` with each field's row and its value, in the layout's
+            /// order.
+            #[allow(unused_assignments)]
+            pub fn for_each_field(
+                &self,
+                mut f: impl FnMut(&'static $crate::layout::Field, $crate::layout::Value<'_>),
+            ) {
+                let rows = <Self as $crate::layout::Layout>::LAYOUT.fields;
+                let mut i = 0;
+                $(
+                    f(&rows[i], $crate::layout::Element::value(&self.$field));
+                    i += 1;
+                )*
             }
 
             /// Calls `f` with each field's row and its `f64` values (none for

@@ -1,6 +1,6 @@
 //! The leg's physical parameters, inside a CONFIGURE request.
 
-use crate::layout::{Element, Scalar};
+use crate::layout::{Element, Scalar, Value};
 
 crate::message! {
     /// The leg's physical parameters, as the plant needs them (nominal values; the
@@ -33,6 +33,10 @@ impl Element for PlantParams {
 
     fn write_le(&self, out: &mut Vec<u8>) {
         PlantParams::write_le(self, out);
+    }
+
+    fn value(&self) -> Value<'_> {
+        Value::Nested
     }
 }
 
