@@ -1,91 +1,20 @@
 //! The FMI 3.0 counterpart of [`crate::host`]: the controller FMU driven through
 //! its exported `fmi3*` symbols, as a C master does. The symbols are declared
-//! once here and checked against `quadleg_fmi::fmi3::ffi::types`.
+//! once, in `quadleg_fmi::fmi3::linked`, and checked there against
+//! `quadleg_fmi::fmi3::ffi::types`.
 
 use std::ffi::{CStr, CString};
 
 use quadleg::model::LegController;
 use quadleg_fmi::Model;
 use quadleg_fmi::fmi3::ffi::{
-    Boolean, FALSE, FmiString, FmuState, Instance as Handle, InstanceEnvironment,
-    IntermediateUpdateCallback, LogMessageCallback, Status, TRUE, ValueReference,
+    FALSE, FmiString, FmuState, Instance as Handle, InstanceEnvironment, Status, TRUE,
+    ValueReference,
 };
 use quadleg_fmi::fmi3::{self, instantiation_token};
 
 /// The FMU's C functions, as a C host declares them: linked from this library.
-#[allow(clippy::too_many_arguments)]
-pub mod abi {
-    use super::*;
-
-    unsafe extern "C" {
-        pub fn fmi3InstantiateCoSimulation(
-            name: FmiString,
-            token: FmiString,
-            resources: FmiString,
-            visible: Boolean,
-            logging_on: Boolean,
-            event_mode_used: Boolean,
-            early_return_allowed: Boolean,
-            required: *const ValueReference,
-            n_required: usize,
-            env: InstanceEnvironment,
-            log: Option<LogMessageCallback>,
-            intermediate: Option<IntermediateUpdateCallback>,
-        ) -> Handle;
-        pub fn fmi3FreeInstance(c: Handle);
-        pub fn fmi3EnterInitializationMode(
-            c: Handle,
-            tolerance_defined: Boolean,
-            tolerance: f64,
-            start: f64,
-            stop_defined: Boolean,
-            stop: f64,
-        ) -> Status;
-        pub fn fmi3ExitInitializationMode(c: Handle) -> Status;
-        pub fn fmi3GetFloat64(
-            c: Handle,
-            vr: *const ValueReference,
-            nvr: usize,
-            values: *mut f64,
-            n: usize,
-        ) -> Status;
-        pub fn fmi3SetInt64(
-            c: Handle,
-            vr: *const ValueReference,
-            nvr: usize,
-            values: *const i64,
-            n: usize,
-        ) -> Status;
-        pub fn fmi3DoStep(
-            c: Handle,
-            t: f64,
-            h: f64,
-            no_set_prior: Boolean,
-            event_handling_needed: *mut Boolean,
-            terminate: *mut Boolean,
-            early_return: *mut Boolean,
-            last_successful_time: *mut f64,
-        ) -> Status;
-        pub fn fmi3GetFMUState(c: Handle, s: *mut FmuState) -> Status;
-        pub fn fmi3SetFMUState(c: Handle, s: FmuState) -> Status;
-        pub fn fmi3FreeFMUState(c: Handle, s: *mut FmuState) -> Status;
-    }
-
-    // The declarations above are the C functions as `ffi::types` has them.
-    const _: () = {
-        use quadleg_fmi::fmi3::ffi::types as t;
-        let _: t::InstantiateCoSimulation = fmi3InstantiateCoSimulation;
-        let _: t::FreeInstance = fmi3FreeInstance;
-        let _: t::EnterInitializationMode<Status> = fmi3EnterInitializationMode;
-        let _: t::Plain<Status> = fmi3ExitInitializationMode;
-        let _: t::GetValues<f64, Status> = fmi3GetFloat64;
-        let _: t::SetValues<i64, Status> = fmi3SetInt64;
-        let _: t::DoStep<Status> = fmi3DoStep;
-        let _: t::GetFmuState<Status> = fmi3GetFMUState;
-        let _: t::SetFmuState<Status> = fmi3SetFMUState;
-        let _: t::FreeFmuState<Status> = fmi3FreeFMUState;
-    };
-}
+pub use quadleg_fmi::fmi3::linked as abi;
 
 use abi::*;
 

@@ -7,6 +7,7 @@ pub mod api;
 mod export;
 pub mod ffi;
 pub mod functions;
+pub mod linked;
 pub mod xml;
 
 use std::ffi::{CStr, CString};

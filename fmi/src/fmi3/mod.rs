@@ -23,6 +23,7 @@ pub mod docs;
 mod export;
 pub mod ffi;
 pub mod functions;
+pub mod linked;
 pub mod xml;
 
 use std::ffi::{CStr, CString};
