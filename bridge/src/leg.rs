@@ -195,17 +195,19 @@ impl BridgedLeg {
     fn flush(&mut self) -> Result<(), BridgeError> {
         let records = (self.batch.len() / RECORD) as u64;
         let payload = std::mem::take(&mut self.batch);
+        // Counted before the put: a subscriber that already has these records and
+        // asks for the status (another thread answers it) sees them counted. A
+        // put that fails takes its count back, and stops the bridge.
+        lock(&self.counters).published += records;
         // Congestion control Drop: a slow zenoh subscriber loses messages, the bridge never waits.
-        self.publisher
-            .put(payload)
-            .wait()
-            .map_err(|e| BridgeError::Zenoh {
+        self.publisher.put(payload).wait().map_err(|e| {
+            lock(&self.counters).published -= records;
+            BridgeError::Zenoh {
                 leg: self.leg.clone(),
                 what: "zenoh put",
                 detail: e.to_string(),
-            })?;
-        lock(&self.counters).published += records;
-        Ok(())
+            }
+        })
     }
 
     /// Whether any controller still publishes this leg's telemetry; a leg without
