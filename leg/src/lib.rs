@@ -11,6 +11,7 @@ pub mod error;
 pub mod integrate;
 pub mod kinematics;
 pub mod leg;
+pub mod urdf;
 
 pub use error::Error;
 pub use integrate::{Plant, PlantConfig, State};

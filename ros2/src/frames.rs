@@ -13,7 +13,7 @@ use quadleg_leg::Leg;
 
 /// The URDF's links, root first: the base frame {0}, the links {1}, {2}, {3}
 /// and the foot; and its revolute joints, in the order of q, q̇ and τ.
-pub use quadleg_gen::urdf::{JOINTS, LINKS};
+pub use quadleg_leg::urdf::{JOINTS, LINKS};
 
 /// The frame every point (p, p_d) is expressed in: {0}.
 pub const BASE: &str = LINKS[0];
@@ -117,7 +117,7 @@ mod tests {
     #[test]
     fn transforms_are_the_urdfs_joints() {
         let leg = Leg::default();
-        let robot = quadleg_gen::urdf::robot(&leg);
+        let robot = quadleg_leg::urdf::robot(&leg);
         let three = |s: &str| -> Vector3<f64> {
             let v: Vec<f64> = s.split_whitespace().map(|x| x.parse().unwrap()).collect();
             Vector3::new(v[0], v[1], v[2])

@@ -26,11 +26,10 @@ fn max_library_bytes(platform: Platform) -> usize {
 pub struct Spec {
     /// modelIdentifier: the binary's and the archive's name.
     pub identifier: &'static str,
-    pub package: &'static str,
     /// The cdylib's crate name: cargo writes `lib<name>.so` or `<name>.dll`.
     pub library: &'static str,
-    /// The binary that writes `modelDescription.xml`, `documentation/index.html`
-    /// and any other generated file into `--out DIR`.
+    /// The binary of `quadleg-gen` that writes `modelDescription.xml`,
+    /// `documentation/index.html` and any other generated file into `--out DIR`.
     pub generator: &'static str,
     /// Where the tracked copy of the model description lives.
     pub tracked_description: &'static str,
@@ -38,11 +37,13 @@ pub struct Spec {
     pub tracked: &'static [(&'static str, &'static str)],
 }
 
+/// The package of every generator binary.
+const GENERATORS: &str = "quadleg-gen";
+
 /// The controller first: `cargo xtask test` hands its path to the tests.
 pub const FMUS: [Spec; 2] = [
     Spec {
         identifier: "QuadLegController",
-        package: "quadleg-fmu",
         library: "quadleg",
         generator: "quadleg-fmu-files",
         tracked_description: "modelDescription/modelDescription.xml",
@@ -50,7 +51,6 @@ pub const FMUS: [Spec; 2] = [
     },
     Spec {
         identifier: "QuadLegPlant",
-        package: "quadleg-plant-fmu",
         library: "quadleg_plant_fmu",
         generator: "quadleg-plant-fmu-files",
         tracked_description: "modelDescription/QuadLegPlant.xml",
@@ -109,9 +109,9 @@ pub fn build_all(root: &Path, platforms: &[Platform]) -> Result<Vec<Built>> {
     // The generators run here, so they are built for this machine with the
     // workspace's toolchain; the study is another crate.
     let mut cmd = cargo();
-    cmd.args(["build", "--release"]);
+    cmd.args(["build", "--release", "--package", GENERATORS]);
     for spec in &FMUS {
-        cmd.args(["--package", spec.package, "--bin", spec.generator]);
+        cmd.args(["--bin", spec.generator]);
     }
     run(&mut cmd)?;
     let mut built: Vec<Vec<(Platform, PathBuf)>> = FMUS.iter().map(|_| Vec::new()).collect();
