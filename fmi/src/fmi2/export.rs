@@ -307,31 +307,43 @@ macro_rules! export_fmi2 {
 
             // Each export that has a type in `ffi::types` (22 of the 34) is
             // that type: a change to either that breaks the ABI fails here.
-            const _: () = {
-                use $crate::fmi2::ffi::types as t;
-                let _: t::Instantiate = fmi2Instantiate;
-                let _: t::FreeInstance = fmi2FreeInstance;
-                let _: t::SetupExperiment<Status> = fmi2SetupExperiment;
-                let _: t::Plain<Status> = fmi2EnterInitializationMode;
-                let _: t::Plain<Status> = fmi2ExitInitializationMode;
-                let _: t::Plain<Status> = fmi2Terminate;
-                let _: t::Plain<Status> = fmi2Reset;
-                let _: t::Plain<Status> = fmi2CancelStep;
-                let _: t::GetReal<Status> = fmi2GetReal;
-                let _: t::GetInteger<Status> = fmi2GetInteger;
-                let _: t::GetInteger<Status> = fmi2GetBoolean;
-                let _: t::SetReal<Status> = fmi2SetReal;
-                let _: t::SetInteger<Status> = fmi2SetInteger;
-                let _: t::SetInteger<Status> = fmi2SetBoolean;
-                let _: t::SetString<Status> = fmi2SetString;
-                let _: t::DoStep<Status> = fmi2DoStep;
-                let _: t::GetFmuState<Status> = fmi2GetFMUstate;
-                let _: t::SetFmuState<Status> = fmi2SetFMUstate;
-                let _: t::FreeFmuState<Status> = fmi2FreeFMUstate;
-                let _: t::SerializedFmuStateSize<Status> = fmi2SerializedFMUstateSize;
-                let _: t::SerializeFmuState<Status> = fmi2SerializeFMUstate;
-                let _: t::DeSerializeFmuState<Status> = fmi2DeSerializeFMUstate;
-            };
+            $crate::__fmi2_check_types!();
+        };
+    };
+}
+
+/// Checks that the `fmi2*` functions in scope, 22 of the 34 (those with a type in
+/// `ffi::types`), are those types: `export_fmi2!` runs it on its exports, and
+/// `fmi2::linked` on its declarations of them, so both follow the one list.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi2_check_types {
+    () => {
+        const _: () = {
+            use $crate::fmi2::ffi::types as t;
+            let _: t::Instantiate = fmi2Instantiate;
+            let _: t::FreeInstance = fmi2FreeInstance;
+            let _: t::SetupExperiment<$crate::fmi2::ffi::Status> = fmi2SetupExperiment;
+            let _: t::Plain<$crate::fmi2::ffi::Status> = fmi2EnterInitializationMode;
+            let _: t::Plain<$crate::fmi2::ffi::Status> = fmi2ExitInitializationMode;
+            let _: t::Plain<$crate::fmi2::ffi::Status> = fmi2Terminate;
+            let _: t::Plain<$crate::fmi2::ffi::Status> = fmi2Reset;
+            let _: t::Plain<$crate::fmi2::ffi::Status> = fmi2CancelStep;
+            let _: t::GetReal<$crate::fmi2::ffi::Status> = fmi2GetReal;
+            let _: t::GetInteger<$crate::fmi2::ffi::Status> = fmi2GetInteger;
+            let _: t::GetInteger<$crate::fmi2::ffi::Status> = fmi2GetBoolean;
+            let _: t::SetReal<$crate::fmi2::ffi::Status> = fmi2SetReal;
+            let _: t::SetInteger<$crate::fmi2::ffi::Status> = fmi2SetInteger;
+            let _: t::SetInteger<$crate::fmi2::ffi::Status> = fmi2SetBoolean;
+            let _: t::SetString<$crate::fmi2::ffi::Status> = fmi2SetString;
+            let _: t::DoStep<$crate::fmi2::ffi::Status> = fmi2DoStep;
+            let _: t::GetFmuState<$crate::fmi2::ffi::Status> = fmi2GetFMUstate;
+            let _: t::SetFmuState<$crate::fmi2::ffi::Status> = fmi2SetFMUstate;
+            let _: t::FreeFmuState<$crate::fmi2::ffi::Status> = fmi2FreeFMUstate;
+            let _: t::SerializedFmuStateSize<$crate::fmi2::ffi::Status> =
+                fmi2SerializedFMUstateSize;
+            let _: t::SerializeFmuState<$crate::fmi2::ffi::Status> = fmi2SerializeFMUstate;
+            let _: t::DeSerializeFmuState<$crate::fmi2::ffi::Status> = fmi2DeSerializeFMUstate;
         };
     };
 }

@@ -97,27 +97,4 @@ unsafe extern "C" {
 
 // The declarations above are the C functions as `ffi::types` has them: a
 // copy that goes stale fails to compile here.
-const _: () = {
-    use super::ffi::types as t;
-    let _: t::Instantiate = fmi2Instantiate;
-    let _: t::FreeInstance = fmi2FreeInstance;
-    let _: t::SetupExperiment<Status> = fmi2SetupExperiment;
-    let _: t::Plain<Status> = fmi2EnterInitializationMode;
-    let _: t::Plain<Status> = fmi2ExitInitializationMode;
-    let _: t::Plain<Status> = fmi2Terminate;
-    let _: t::Plain<Status> = fmi2Reset;
-    let _: t::Plain<Status> = fmi2CancelStep;
-    let _: t::GetReal<Status> = fmi2GetReal;
-    let _: t::GetInteger<Status> = fmi2GetInteger;
-    let _: t::GetInteger<Status> = fmi2GetBoolean;
-    let _: t::SetReal<Status> = fmi2SetReal;
-    let _: t::SetInteger<Status> = fmi2SetInteger;
-    let _: t::SetInteger<Status> = fmi2SetBoolean;
-    let _: t::SetString<Status> = fmi2SetString;
-    let _: t::GetFmuState<Status> = fmi2GetFMUstate;
-    let _: t::SetFmuState<Status> = fmi2SetFMUstate;
-    let _: t::FreeFmuState<Status> = fmi2FreeFMUstate;
-    let _: t::SerializedFmuStateSize<Status> = fmi2SerializedFMUstateSize;
-    let _: t::SerializeFmuState<Status> = fmi2SerializeFMUstate;
-    let _: t::DeSerializeFmuState<Status> = fmi2DeSerializeFMUstate;
-};
+crate::__fmi2_check_types!();

@@ -613,28 +613,7 @@ macro_rules! export_fmi3 {
             // Each export that has a type in `ffi::types` is that type (the
             // typed getters and setters are checked where they are written): a
             // change to either that breaks the ABI fails here.
-            const _: () = {
-                use $crate::fmi3::ffi::types as t;
-                let _: t::GetVersion = fmi3GetVersion;
-                let _: t::SetDebugLogging<Status> = fmi3SetDebugLogging;
-                let _: t::InstantiateCoSimulation = fmi3InstantiateCoSimulation;
-                let _: t::FreeInstance = fmi3FreeInstance;
-                let _: t::EnterInitializationMode<Status> = fmi3EnterInitializationMode;
-                let _: t::Plain<Status> = fmi3ExitInitializationMode;
-                let _: t::Plain<Status> = fmi3EnterEventMode;
-                let _: t::Plain<Status> = fmi3EnterStepMode;
-                let _: t::Plain<Status> = fmi3Terminate;
-                let _: t::Plain<Status> = fmi3Reset;
-                let _: t::SetValues<FmiString, Status> = fmi3SetString;
-                let _: t::GetValues<FmiString, Status> = fmi3GetString;
-                let _: t::DoStep<Status> = fmi3DoStep;
-                let _: t::GetFmuState<Status> = fmi3GetFMUState;
-                let _: t::SetFmuState<Status> = fmi3SetFMUState;
-                let _: t::FreeFmuState<Status> = fmi3FreeFMUState;
-                let _: t::SerializedFmuStateSize<Status> = fmi3SerializedFMUStateSize;
-                let _: t::SerializeFmuState<Status> = fmi3SerializeFMUState;
-                let _: t::DeserializeFmuState<Status> = fmi3DeserializeFMUState;
-            };
+            $crate::__fmi3_check_types!();
         };
     };
 }
@@ -699,6 +678,42 @@ macro_rules! __fmi3_absent {
         const _: () = {
             let _: $crate::fmi3::ffi::types::GetValues<$c, Status> = $get;
             let _: $crate::fmi3::ffi::types::SetValues<$c, Status> = $set;
+        };
+    };
+}
+
+/// Checks that the `fmi3*` functions in scope that have a type in `ffi::types`,
+/// the typed getters and setters apart, are those types: `export_fmi3!` runs it
+/// on its exports, and `fmi3::linked` on its declarations of them.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi3_check_types {
+    () => {
+        const _: () = {
+            use $crate::fmi3::ffi::types as t;
+            let _: t::GetVersion = fmi3GetVersion;
+            let _: t::SetDebugLogging<$crate::fmi3::ffi::Status> = fmi3SetDebugLogging;
+            let _: t::InstantiateCoSimulation = fmi3InstantiateCoSimulation;
+            let _: t::FreeInstance = fmi3FreeInstance;
+            let _: t::EnterInitializationMode<$crate::fmi3::ffi::Status> =
+                fmi3EnterInitializationMode;
+            let _: t::Plain<$crate::fmi3::ffi::Status> = fmi3ExitInitializationMode;
+            let _: t::Plain<$crate::fmi3::ffi::Status> = fmi3EnterEventMode;
+            let _: t::Plain<$crate::fmi3::ffi::Status> = fmi3EnterStepMode;
+            let _: t::Plain<$crate::fmi3::ffi::Status> = fmi3Terminate;
+            let _: t::Plain<$crate::fmi3::ffi::Status> = fmi3Reset;
+            let _: t::SetValues<$crate::fmi3::ffi::FmiString, $crate::fmi3::ffi::Status> =
+                fmi3SetString;
+            let _: t::GetValues<$crate::fmi3::ffi::FmiString, $crate::fmi3::ffi::Status> =
+                fmi3GetString;
+            let _: t::DoStep<$crate::fmi3::ffi::Status> = fmi3DoStep;
+            let _: t::GetFmuState<$crate::fmi3::ffi::Status> = fmi3GetFMUState;
+            let _: t::SetFmuState<$crate::fmi3::ffi::Status> = fmi3SetFMUState;
+            let _: t::FreeFmuState<$crate::fmi3::ffi::Status> = fmi3FreeFMUState;
+            let _: t::SerializedFmuStateSize<$crate::fmi3::ffi::Status> =
+                fmi3SerializedFMUStateSize;
+            let _: t::SerializeFmuState<$crate::fmi3::ffi::Status> = fmi3SerializeFMUState;
+            let _: t::DeserializeFmuState<$crate::fmi3::ffi::Status> = fmi3DeserializeFMUState;
         };
     };
 }

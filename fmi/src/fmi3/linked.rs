@@ -157,18 +157,9 @@ unsafe extern "C" {
 // Each declaration is the C function as `ffi::types` has it: one that goes
 // stale fails to compile here (those without a type in `ffi::types`, the
 // instantiations this layer refuses and the absent functions, are not checked).
+crate::__fmi3_check_types!();
 const _: () = {
     use super::ffi::types as t;
-    let _: t::GetVersion = fmi3GetVersion;
-    let _: t::SetDebugLogging<Status> = fmi3SetDebugLogging;
-    let _: t::InstantiateCoSimulation = fmi3InstantiateCoSimulation;
-    let _: t::FreeInstance = fmi3FreeInstance;
-    let _: t::EnterInitializationMode<Status> = fmi3EnterInitializationMode;
-    let _: t::Plain<Status> = fmi3ExitInitializationMode;
-    let _: t::Plain<Status> = fmi3EnterEventMode;
-    let _: t::Plain<Status> = fmi3EnterStepMode;
-    let _: t::Plain<Status> = fmi3Terminate;
-    let _: t::Plain<Status> = fmi3Reset;
     let _: t::GetValues<f64, Status> = fmi3GetFloat64;
     let _: t::SetValues<f64, Status> = fmi3SetFloat64;
     let _: t::GetValues<f32, Status> = fmi3GetFloat32;
@@ -179,13 +170,4 @@ const _: () = {
     let _: t::SetValues<i64, Status> = fmi3SetInt64;
     let _: t::GetValues<Boolean, Status> = fmi3GetBoolean;
     let _: t::SetValues<Boolean, Status> = fmi3SetBoolean;
-    let _: t::GetValues<FmiString, Status> = fmi3GetString;
-    let _: t::SetValues<FmiString, Status> = fmi3SetString;
-    let _: t::GetFmuState<Status> = fmi3GetFMUState;
-    let _: t::SetFmuState<Status> = fmi3SetFMUState;
-    let _: t::FreeFmuState<Status> = fmi3FreeFMUState;
-    let _: t::SerializedFmuStateSize<Status> = fmi3SerializedFMUStateSize;
-    let _: t::SerializeFmuState<Status> = fmi3SerializeFMUState;
-    let _: t::DeserializeFmuState<Status> = fmi3DeserializeFMUState;
-    let _: t::DoStep<Status> = fmi3DoStep;
 };
