@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadLegController" guid="{30da693c-222d-5a5e-8ca5-7fa34d9ce65e}" description="SMC, TJ and ATJ trajectory tracking for a 3-DOF quadruped leg (Shojaei, Rahmanei and Sadati), with an optional embedded RK4 plant" version="0.1.0" generationTool="quadleg 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuadLegController" guid="{f6aa5ede-3cb9-57ea-94af-85c156d85a09}" description="SMC, TJ and ATJ trajectory tracking for a 3-DOF quadruped leg (Shojaei, Rahmanei and Sadati), with an optional embedded RK4 plant" version="0.1.0" generationTool="quadleg 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="QuadLegController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -432,6 +432,24 @@
     <ScalarVariable name="io_delay" valueReference="117" causality="parameter" variability="fixed" initial="exact" description="Torque delay in control periods: 0 holds tau_k over [t_k, t_k+1]; 1 holds tau_k-1 there (zero over the first period), as a computation delay or a Jacobi co-simulation master does">
       <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
+    <ScalarVariable name="overshoot[1]" valueReference="118" causality="output" variability="continuous" initial="calculated" description="Overshoot since t = 0: how far the foot passed the path on the side opposite its initial error, zero when it did not (docs/model.md §6), x component">
+      <Real unit="m" displayUnit="mm"/>
+    </ScalarVariable>
+    <ScalarVariable name="overshoot[2]" valueReference="119" causality="output" variability="continuous" initial="calculated" description="Overshoot since t = 0: how far the foot passed the path on the side opposite its initial error, zero when it did not (docs/model.md §6), y component">
+      <Real unit="m" displayUnit="mm"/>
+    </ScalarVariable>
+    <ScalarVariable name="overshoot[3]" valueReference="120" causality="output" variability="continuous" initial="calculated" description="Overshoot since t = 0: how far the foot passed the path on the side opposite its initial error, zero when it did not (docs/model.md §6), z component">
+      <Real unit="m" displayUnit="mm"/>
+    </ScalarVariable>
+    <ScalarVariable name="peak_torque[1]" valueReference="121" causality="output" variability="continuous" initial="calculated" description="Largest |tau| applied since t = 0 of joint 1">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="peak_torque[2]" valueReference="122" causality="output" variability="continuous" initial="calculated" description="Largest |tau| applied since t = 0 of joint 2">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="peak_torque[3]" valueReference="123" causality="output" variability="continuous" initial="calculated" description="Largest |tau| applied since t = 0 of joint 3">
+      <Real unit="N.m"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -465,6 +483,12 @@
       <Unknown index="109"/>
       <Unknown index="110"/>
       <Unknown index="116"/>
+      <Unknown index="118"/>
+      <Unknown index="119"/>
+      <Unknown index="120"/>
+      <Unknown index="121"/>
+      <Unknown index="122"/>
+      <Unknown index="123"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="82"/>
@@ -497,6 +521,12 @@
       <Unknown index="109"/>
       <Unknown index="110"/>
       <Unknown index="116"/>
+      <Unknown index="118"/>
+      <Unknown index="119"/>
+      <Unknown index="120"/>
+      <Unknown index="121"/>
+      <Unknown index="122"/>
+      <Unknown index="123"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

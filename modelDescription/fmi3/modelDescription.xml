@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="QuadLegController" instantiationToken="{6ce13964-ad51-5199-bce4-1731ff7bff53}" description="SMC, TJ and ATJ trajectory tracking for a 3-DOF quadruped leg (Shojaei, Rahmanei and Sadati), with an optional embedded RK4 plant" version="0.1.0" generationTool="quadleg 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="QuadLegController" instantiationToken="{e18ad29a-d713-5357-94c8-66caf32d9c5b}" description="SMC, TJ and ATJ trajectory tracking for a 3-DOF quadruped leg (Shojaei, Rahmanei and Sadati), with an optional embedded RK4 plant" version="0.1.0" generationTool="quadleg 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="QuadLegController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -197,6 +197,12 @@
     <Int32 name="max_step_ticks" valueReference="53" description="The most control periods one doStep may take; a longer step is an error, so every call returns in bounded time" causality="parameter" variability="fixed" initial="exact" min="1" max="1000000" start="100000"/>
     <Int32 name="telemetry_failures" valueReference="54" description="Telemetry samples that could not be published since instantiation (the first failure is also logged as a warning)" causality="output" variability="discrete" initial="calculated"/>
     <Int32 name="io_delay" valueReference="55" description="Torque delay in control periods: 0 holds tau_k over [t_k, t_k+1]; 1 holds tau_k-1 there (zero over the first period), as a computation delay or a Jacobi co-simulation master does" causality="parameter" variability="fixed" initial="exact" min="0" max="1" start="0"/>
+    <Float64 name="overshoot" valueReference="56" description="Overshoot since t = 0: how far the foot passed the path on the side opposite its initial error, zero when it did not (docs/model.md §6)" causality="output" variability="continuous" initial="calculated" unit="m" displayUnit="mm">
+      <Dimension start="3"/>
+    </Float64>
+    <Float64 name="peak_torque" valueReference="57" description="Largest |tau| applied since t = 0" causality="output" variability="continuous" initial="calculated" unit="N.m">
+      <Dimension start="3"/>
+    </Float64>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="38"/>
@@ -211,6 +217,8 @@
     <Output valueReference="47"/>
     <Output valueReference="48"/>
     <Output valueReference="54"/>
+    <Output valueReference="56"/>
+    <Output valueReference="57"/>
     <InitialUnknown valueReference="38"/>
     <InitialUnknown valueReference="39"/>
     <InitialUnknown valueReference="40"/>
@@ -223,5 +231,7 @@
     <InitialUnknown valueReference="47"/>
     <InitialUnknown valueReference="48"/>
     <InitialUnknown valueReference="54"/>
+    <InitialUnknown valueReference="56"/>
+    <InitialUnknown valueReference="57"/>
   </ModelStructure>
 </fmiModelDescription>

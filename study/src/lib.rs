@@ -6,4 +6,5 @@ pub use quadleg_core::{
     control, metrics, path, port, sim,
 };
 
+pub mod map;
 pub mod study;

@@ -304,3 +304,44 @@ pub fn markdown() -> String {
     }
     s
 }
+
+/// Sets the FMU parameter `name` (`control_period`, `tj.Kp[2]`, or `tj.Kp` for all
+/// three elements) in `config`: the robustness map names its axes this way, so a
+/// grid means the same to the FMU and to the study.
+pub fn set_by_fmi_name(config: &mut Config, name: &str, value: f64) -> Result<(), String> {
+    let (base, element) = match name.strip_suffix(']').and_then(|s| s.split_once('[')) {
+        Some((base, i)) => match i.parse::<usize>() {
+            Ok(i @ 1..=3) => (base, Some(i - 1)),
+            _ => return Err(format!("`{name}`: the element must be [1], [2] or [3]")),
+        },
+        None => (name, None),
+    };
+    let param = PARAMS
+        .iter()
+        .find(|p| p.fmi == base)
+        .ok_or_else(|| format!("`{name}` is not an FMU parameter of the model"))?;
+    let elements = element.map_or(0..3, |i| i..i + 1);
+    match param.field {
+        Field::Real(get) if element.is_none() => *get(config) = value,
+        Field::Count(get) if element.is_none() => {
+            if value.fract() != 0.0 || !(0.0..=f64::from(u32::MAX)).contains(&value) {
+                return Err(format!("`{name}` = {value}: must be a whole number"));
+            }
+            *get(config) = value as u32;
+        }
+        Field::Real(_) | Field::Count(_) => {
+            return Err(format!("`{name}`: `{base}` is a scalar, with no elements"));
+        }
+        Field::Vec3(get) | Field::Joints(get) => elements.for_each(|i| get(config)[i] = value),
+        Field::Link(get) => elements.for_each(|i| *get(&mut config.leg.links[i]) = value),
+    }
+    Ok(())
+}
+
+/// Whether the FMU parameter `name` holds a whole number (an FMI Integer).
+pub fn is_count(name: &str) -> bool {
+    let base = name.split('[').next().unwrap_or(name);
+    PARAMS
+        .iter()
+        .any(|p| p.fmi == base && matches!(p.field, Field::Count(_)))
+}

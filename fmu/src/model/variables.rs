@@ -331,6 +331,23 @@ fn build() -> Vec<Var> {
     ));
     // Added for the torque's I/O delay; appended to keep earlier value references stable.
     v.extend(param("io_delay"));
+    // Added for the robustness map, which reads a run's whole summary from the FMU.
+    v.extend(output3(
+        "overshoot",
+        "m",
+        Some("mm"),
+        "Overshoot since t = 0: how far the foot passed the path on the side opposite its initial error, zero when it did not (docs/model.md §6)",
+        Axis,
+        |v| v.summary.overshoot,
+    ));
+    v.extend(output3(
+        "peak_torque",
+        "N.m",
+        None,
+        "Largest |tau| applied since t = 0",
+        Joint,
+        |v| v.summary.peak_torque,
+    ));
     v
 }
 

@@ -5,6 +5,9 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::{Parser, Subcommand};
+use std::io::Write as _;
+
+use quadleg_study::map::{self, MapScenario};
 use quadleg_study::study::{self, Scenario};
 
 #[derive(Parser)]
@@ -34,6 +37,22 @@ enum Command {
         /// Also write each run as a ROS 2 bag, runs/<run>.mcap beside its CSV.
         #[arg(long)]
         mcap: bool,
+    },
+    /// Draw a robustness map (docs/map.md): a grid of runs beyond the paper's sweep,
+    /// written as map.csv, map.parquet, boundary.csv, heatmaps and report.md.
+    Map {
+        /// Map scenario TOML file; the default is scenarios/map.toml.
+        #[arg(long)]
+        scenario: Option<PathBuf>,
+        /// Output directory.
+        #[arg(long, default_value = "results/map")]
+        out: PathBuf,
+        /// Hide the progress bars.
+        #[arg(long)]
+        quiet: bool,
+        /// Print the grid's points as JSON lines and run nothing.
+        #[arg(long)]
+        plan: bool,
     },
     /// Print the default scenario, with every model parameter, as TOML.
     Defaults,
@@ -98,6 +117,42 @@ fn run(cli: Cli) -> Result<(), quadleg_study::Error> {
                     delayed.join(", ")
                 );
                 eprintln!("  report: {}", out.join("report.md").display());
+            }
+            Ok(())
+        }
+        Command::Map {
+            scenario,
+            out,
+            quiet,
+            plan,
+        } => {
+            let scenario = match scenario {
+                Some(path) => MapScenario::from_file(&path)?,
+                None => MapScenario::default_map(),
+            };
+            if plan {
+                let mut stdout = std::io::stdout().lock();
+                for point in scenario.points() {
+                    let line = serde_json::to_string(&point)
+                        .map_err(|e| quadleg_study::Error::Config(e.to_string()))?;
+                    match writeln!(stdout, "{line}") {
+                        // A reader that has seen enough (`| head`) is not an error.
+                        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => return Ok(()),
+                        r => r.map_err(|e| quadleg_study::Error::Config(e.to_string()))?,
+                    }
+                }
+                return Ok(());
+            }
+            let start = Instant::now();
+            let map = map::run_to(&scenario, &out, !quiet)?;
+            if !quiet {
+                eprintln!(
+                    "quadleg: {} runs and {} for the boundaries in {:.1} s; report: {}",
+                    map.kept.len(),
+                    map.extra_runs(),
+                    start.elapsed().as_secs_f64(),
+                    out.join("report.md").display()
+                );
             }
             Ok(())
         }

@@ -42,6 +42,15 @@ pub enum Plot {
         /// One group per entry: (name, colour, one value per category).
         groups: Vec<(String, RGBColor, Vec<f64>)>,
     },
+    /// Cells over a grid, coloured by log10 of their value (viridis); a NaN cell,
+    /// a run that did not finish, is black. `line` is drawn over the cells in white.
+    Heatmap {
+        x: Vec<f64>,
+        y: Vec<f64>,
+        /// `values[j * x.len() + i]` is the cell at (x[i], y[j]).
+        values: Vec<f64>,
+        line: Vec<(f64, f64)>,
+    },
 }
 
 pub struct Panel {
@@ -217,6 +226,7 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) 
                 .draw()
                 .map_err(err)?;
         }
+        Plot::Heatmap { x, y, values, line } => draw_heatmap(builder, panel, x, y, values, line)?,
         Plot::Bars { categories, groups } => {
             let n = categories.len() as f64;
             let (_, y1) = bounds(groups.iter().flat_map(|g| g.2.iter().copied()).chain([0.0]));
@@ -264,6 +274,74 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) 
                 .draw()
                 .map_err(err)?;
         }
+    }
+    Ok(())
+}
+
+/// Each cell spans half-way to its neighbours; a lone value spans one unit.
+fn cell_edges(v: &[f64]) -> Vec<f64> {
+    let half = |a: f64, b: f64| 0.5 * (a + b);
+    let n = v.len();
+    if n == 1 {
+        return vec![v[0] - 0.5, v[0] + 0.5];
+    }
+    let mut edges = vec![v[0] - 0.5 * (v[1] - v[0])];
+    edges.extend(v.windows(2).map(|w| half(w[0], w[1])));
+    edges.push(v[n - 1] + 0.5 * (v[n - 1] - v[n - 2]));
+    edges
+}
+
+fn draw_heatmap<DB: DrawingBackend>(
+    mut builder: ChartBuilder<'_, '_, DB>,
+    panel: &Panel,
+    x: &[f64],
+    y: &[f64],
+    values: &[f64],
+    line: &[(f64, f64)],
+) -> DrawResult {
+    use plotters::style::colors::colormaps::ViridisRGB;
+    let (xe, ye) = (cell_edges(x), cell_edges(y));
+    let logs: Vec<f64> = values.iter().map(|v| v.log10()).collect();
+    let (lo, hi) = logs
+        .iter()
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(*v), hi.max(*v))
+        });
+    let (lo, hi) = if lo < hi {
+        (lo, hi)
+    } else {
+        (lo - 1.0, lo + 1.0)
+    };
+    let mut chart = builder
+        .build_cartesian_2d(xe[0]..xe[x.len()], ye[0]..ye[y.len()])
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(&panel.x_label)
+        .y_desc(&panel.y_label)
+        .label_style(("sans-serif", 14))
+        .draw()
+        .map_err(err)?;
+    chart
+        .draw_series((0..y.len()).flat_map(|j| {
+            let (xe, ye, logs) = (&xe, &ye, &logs);
+            (0..x.len()).map(move |i| {
+                let v = logs[j * x.len() + i];
+                let color = if v.is_finite() {
+                    ViridisRGB::get_color_normalized(v, lo, hi)
+                } else {
+                    BLACK
+                };
+                Rectangle::new([(xe[i], ye[j]), (xe[i + 1], ye[j + 1])], color.filled())
+            })
+        }))
+        .map_err(err)?;
+    if !line.is_empty() {
+        chart
+            .draw_series(LineSeries::new(line.iter().copied(), WHITE.stroke_width(2)))
+            .map_err(err)?;
     }
     Ok(())
 }

@@ -1,0 +1,145 @@
+//! The robustness map (`quadleg map`, docs/map.md): a grid of closed-loop runs
+//! beyond the paper's sweep, streamed to a table, with each controller's boundary
+//! along every mass line, heatmaps and a report on claims 4 and 5.
+//!
+//! Memory stays bounded: runs go in batches to the table on disk, and of each run
+//! the map keeps only a [`boundary::Kept`] (24 bytes) for the figures.
+
+pub mod boundary;
+pub mod report;
+pub mod row;
+pub mod scenario;
+pub mod table;
+
+use std::path::Path as FsPath;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+
+pub use boundary::{Boundary, Found, Kept};
+pub use row::{Outcome, Row, Status};
+pub use scenario::{MapScenario, Point};
+
+use crate::Error;
+
+/// Runs per batch: enough to keep both cores busy between writes.
+const BATCH: usize = 512;
+
+/// A finished map: what the figures and the report read.
+pub struct Map {
+    pub scenario: MapScenario,
+    /// One per grid point, in index order.
+    pub kept: Vec<Kept>,
+    /// One per mass line, in index order.
+    pub boundaries: Vec<Boundary>,
+    /// The nominal runs the boundaries' limits come from, one per controller and plane.
+    pub references: usize,
+}
+
+impl Map {
+    /// The runs beyond the grid's: the nominal runs and the bisection's.
+    pub fn extra_runs(&self) -> usize {
+        self.references + self.boundaries.iter().map(|b| b.runs).sum::<usize>()
+    }
+}
+
+fn bar(progress: bool, len: usize, prefix: &'static str) -> ProgressBar {
+    let bar = if progress {
+        ProgressBar::new(len as u64).with_style(
+            ProgressStyle::with_template(
+                "{prefix} [{bar:30}] {pos}/{len} {msg} {elapsed} (eta {eta})",
+            )
+            .expect("a valid template")
+            .progress_chars("=> "),
+        )
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.set_prefix(prefix);
+    bar
+}
+
+/// The rows of the points `range`, run in parallel, in index order.
+pub fn rows(scenario: &MapScenario, range: std::ops::Range<u64>) -> Result<Vec<Row>, Error> {
+    let base = scenario.base_config().map_err(Error::Config)?;
+    Ok(range
+        .into_par_iter()
+        .map(|i| {
+            let point = scenario.point(i);
+            row::run(&scenario.config_for(&base, &point), point)
+        })
+        .collect())
+}
+
+/// Runs every grid point, handing each batch of rows (in index order) to `write`,
+/// then finds every line's boundary.
+pub fn run(
+    scenario: &MapScenario,
+    progress: bool,
+    mut write: impl FnMut(&[Row]) -> Result<(), Error>,
+) -> Result<Map, Error> {
+    let base = scenario.base_config().map_err(Error::Config)?;
+    let len = scenario.len() as u64;
+    let runs = bar(progress, len as usize, "map");
+    runs.set_message("runs");
+    let mut kept = Vec::with_capacity(len as usize);
+    let mut start = 0;
+    while start < len {
+        let end = (start + BATCH as u64).min(len);
+        let batch: Vec<Row> = (start..end)
+            .into_par_iter()
+            .map(|i| {
+                let point = scenario.point(i);
+                let row = row::run(&scenario.config_for(&base, &point), point);
+                runs.inc(1);
+                row
+            })
+            .collect();
+        write(&batch)?;
+        kept.extend(batch.iter().map(Kept::of));
+        start = end;
+    }
+    runs.finish_and_clear();
+    let line = scenario.line_len();
+    // One nominal run per controller and plane: a plane's lines are contiguous.
+    let per_plane = line * scenario.deviation_mm.values().len();
+    let references: Vec<Kept> = (0..kept.len() / per_plane)
+        .into_par_iter()
+        .map(|p| {
+            let point = scenario.reference(&scenario.point((p * per_plane) as u64));
+            Kept::of(&row::run(&scenario.config_for(&base, &point), point))
+        })
+        .collect();
+    let lines = bar(progress, kept.len() / line, "boundaries");
+    lines.set_message("mass lines");
+    let boundaries = kept
+        .par_chunks(line)
+        .enumerate()
+        .map(|(l, kept)| {
+            let first = scenario.point((l * line) as u64);
+            let reference = &references[l * line / per_plane];
+            let b = boundary::find(scenario, &base, &first, kept, reference);
+            lines.inc(1);
+            b
+        })
+        .collect();
+    lines.finish_and_clear();
+    Ok(Map {
+        scenario: scenario.clone(),
+        references: references.len(),
+        kept,
+        boundaries,
+    })
+}
+
+/// `quadleg map`: runs the map into `out` (replacing an earlier map there) and
+/// writes the table, the boundaries, the figures and the report.
+pub fn run_to(scenario: &MapScenario, out: &FsPath, progress: bool) -> Result<Map, Error> {
+    let io = |e: std::io::Error| Error::Config(format!("{}: {e}", out.display()));
+    std::fs::create_dir_all(out.join("figures")).map_err(io)?;
+    let mut table = table::TableWriter::create(out, scenario)?;
+    let map = run(scenario, progress, |rows| table.write(rows))?;
+    table.finish()?;
+    report::write(&map, out)?;
+    Ok(map)
+}

@@ -1,0 +1,121 @@
+//! One grid point's run and its row of the results table.
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+
+use serde::Serialize;
+
+use super::scenario::Point;
+use crate::config::Config;
+use crate::metrics::Summary;
+use crate::sim::ClosedLoop;
+
+/// How a run ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Status {
+    Ok,
+    /// A tick failed after the run started (in the FMU, its doStep failed): the
+    /// state or the torque blew up. A result, not an error.
+    Diverged,
+    /// The run could not start (in the FMU, setup or initialization failed), for
+    /// example an initial foot position the leg cannot reach.
+    Failed,
+}
+
+impl Status {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Ok => "ok",
+            Self::Diverged => "diverged",
+            Self::Failed => "failed",
+        }
+    }
+}
+
+/// A run's numbers: NaN throughout unless the run finished.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Outcome {
+    pub rmse: [f64; 3],
+    pub rmse_norm: f64,
+    pub energy: f64,
+    pub overshoot: [f64; 3],
+    pub peak_torque: [f64; 3],
+}
+
+impl Outcome {
+    pub const NAN: Self = Self {
+        rmse: [f64::NAN; 3],
+        rmse_norm: f64::NAN,
+        energy: f64::NAN,
+        overshoot: [f64::NAN; 3],
+        peak_torque: [f64::NAN; 3],
+    };
+
+    fn of(s: &Summary) -> Self {
+        let arr = |v: nalgebra::Vector3<f64>| [v.x, v.y, v.z];
+        Self {
+            rmse: arr(s.rmse),
+            rmse_norm: s.rmse_norm,
+            energy: s.energy,
+            overshoot: arr(s.overshoot),
+            peak_torque: arr(s.peak_torque),
+        }
+    }
+}
+
+/// One row of the table.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Row {
+    pub point: Point,
+    pub status: Status,
+    pub outcome: Outcome,
+    /// Empty for a finished run; what went wrong otherwise.
+    pub message: String,
+}
+
+impl Row {
+    /// Whether this run counts as past the boundary: it did not finish, or its
+    /// RMSE norm exceeds `limit`.
+    pub fn exceeds(&self, limit: f64) -> bool {
+        self.status != Status::Ok || self.outcome.rmse_norm > limit
+    }
+}
+
+/// Runs one point over the path's duration, as the study runs a case, keeping
+/// only the summary. A panic in the model is a failed row, not a lost map.
+pub fn run(config: &Config, point: Point) -> Row {
+    let ended = catch_unwind(AssertUnwindSafe(|| {
+        let mut sim = match ClosedLoop::new(config, point.controller) {
+            Ok(sim) => sim,
+            Err(e) => return (Status::Failed, Outcome::NAN, e.to_string()),
+        };
+        for _ in 0..config.ticks() {
+            if let Err(e) = sim.tick() {
+                return (Status::Diverged, Outcome::NAN, e.to_string());
+            }
+        }
+        (
+            Status::Ok,
+            Outcome::of(&sim.metrics.summary()),
+            String::new(),
+        )
+    }));
+    let (status, outcome, message) = ended.unwrap_or_else(|panic| {
+        let what = panic
+            .downcast_ref::<&str>()
+            .map(|s| (*s).to_owned())
+            .or_else(|| panic.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "a panic".into());
+        (
+            Status::Failed,
+            Outcome::NAN,
+            format!("the model panicked: {what}"),
+        )
+    });
+    Row {
+        point,
+        status,
+        outcome,
+        message,
+    }
+}

@@ -1,0 +1,397 @@
+//! A robustness map's scenario, read from TOML (`scenarios/map.toml` is the
+//! default), and the grid it spans.
+//!
+//! Every value outside the grid's own axes (controller, mass uncertainty, the
+//! deviation's magnitude and direction) is named by its FMU parameter, so a
+//! scenario means the same to `quadleg map` and to the Python package's workers,
+//! which drive the FMU. `docs/map.md` states the format; the Python copy of the
+//! grid's expansion is checked against [`MapScenario::points`] by a test.
+
+use std::collections::BTreeMap;
+use std::path::Path as FsPath;
+
+use serde::{Deserialize, Serialize};
+
+use crate::Error;
+use crate::config::{Config, params};
+use crate::control::ControllerKind;
+
+/// The default map scenario, shipped in the repository and compiled in.
+pub const DEFAULT_MAP: &str = include_str!("../../../scenarios/map.toml");
+
+/// The most grid points one map may have: the map keeps 24 bytes per point for
+/// its figures and boundaries (24 MB at the limit), and streams everything else.
+pub const MAX_POINTS: usize = 1_000_000;
+
+/// FMU parameters that a scenario may not set: the grid's own axes, and the
+/// settings of the other plant modes, which a map does not use.
+pub const RESERVED: [&str; 9] = [
+    "controller",
+    "plant",
+    "mass_uncertainty",
+    "deviation",
+    "leg",
+    "telemetry",
+    "shm_timeout",
+    "shm_spin",
+    "max_step_ticks",
+];
+
+/// One axis: evenly spaced (`{ from, to, count }`) or listed (`{ values }`, or a
+/// bare list).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Axis {
+    Range { from: f64, to: f64, count: usize },
+    Values { values: Vec<f64> },
+    List(Vec<f64>),
+}
+
+impl Axis {
+    /// The axis's values. A range's i-th value is `from + (to − from)·i/(count − 1)`,
+    /// in that order of operations, which the Python package repeats exactly.
+    pub fn values(&self) -> Vec<f64> {
+        match self {
+            Self::Range { from, count: 1, .. } => vec![*from],
+            Self::Range { from, to, count } => (0..*count)
+                .map(|i| from + (to - from) * i as f64 / (count - 1) as f64)
+                .collect(),
+            Self::Values { values } | Self::List(values) => values.clone(),
+        }
+    }
+
+    fn check(&self, key: &str) -> Result<(), String> {
+        if let Self::Range { from, to, count } = self {
+            if *count == 0 {
+                return Err(format!("`{key}`: count must be at least 1"));
+            }
+            if *count > MAX_POINTS {
+                return Err(format!(
+                    "`{key}`: count = {count} is more than the limit of {MAX_POINTS} points"
+                ));
+            }
+            for (name, x) in [("from", from), ("to", to)] {
+                if !x.is_finite() {
+                    return Err(format!("`{key}`: {name} = {x} is not a finite number"));
+                }
+            }
+        }
+        let values = self.values();
+        if values.is_empty() {
+            return Err(format!("`{key}`: the axis is empty"));
+        }
+        if let Some(x) = values.iter().find(|x| !x.is_finite()) {
+            return Err(format!(
+                "`{key}`: contains {x}, which is not a finite number"
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// A value held fixed over the whole map: one number, or three for a vector.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Fixed {
+    One(f64),
+    Three([f64; 3]),
+}
+
+/// How a controller's boundary is found along each mass line.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct BoundarySettings {
+    /// The boundary is where the RMSE norm first exceeds `factor` × the line's
+    /// RMSE norm at zero mass uncertainty (claim 5's rule).
+    pub factor: f64,
+    /// The bisection stops when the bracket is this narrow, in mass uncertainty.
+    pub resolution: f64,
+    /// Where a controller's nominal run starts, in mm: its RMSE norm there at
+    /// u = 0, with the plane's parameters, is the value the limit multiplies
+    /// (the study's nominal run, Δ4, by default).
+    pub nominal_deviation_mm: [f64; 3],
+}
+
+impl Default for BoundarySettings {
+    fn default() -> Self {
+        Self {
+            factor: 2.0,
+            resolution: 0.001,
+            nominal_deviation_mm: [20.0, 4.0, -12.0],
+        }
+    }
+}
+
+/// A robustness map: controllers × parameter axes × directions × deviation
+/// magnitudes × mass uncertainties, over one model.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MapScenario {
+    /// Controllers, by name.
+    pub controllers: Vec<String>,
+    /// Mass uncertainty u, as a fraction.
+    pub mass_uncertainty: Axis,
+    /// The initial deviation's magnitude, in mm.
+    pub deviation_mm: Axis,
+    /// The initial deviation's directions; each is normalised.
+    pub directions: Vec<[f64; 3]>,
+    /// Further axes, by FMU parameter name (a vector's name sets its three elements).
+    #[serde(default)]
+    pub params: BTreeMap<String, Axis>,
+    /// FMU parameters held fixed; every other keeps the model's default.
+    #[serde(default)]
+    pub fixed: BTreeMap<String, Fixed>,
+    #[serde(default)]
+    pub boundary: BoundarySettings,
+}
+
+/// One grid point, everything a run needs besides the scenario's fixed model.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Point {
+    pub index: u64,
+    pub controller: ControllerKind,
+    /// The parameter axes' values, in the scenario's (sorted) key order.
+    pub params: Vec<(String, f64)>,
+    /// The unit direction.
+    pub direction: [f64; 3],
+    pub deviation_mm: f64,
+    /// The deviation as the model takes it, in m: `(deviation_mm · direction_i) · 1e-3`.
+    pub deviation_m: [f64; 3],
+    pub mass_uncertainty: f64,
+}
+
+impl Point {
+    /// The deviation's components in mm.
+    pub fn deviation_components_mm(&self) -> [f64; 3] {
+        self.direction.map(|u| self.deviation_mm * u)
+    }
+}
+
+/// `d / |d|`, with the sum of squares in a fixed order that the Python copy repeats.
+fn unit(d: [f64; 3]) -> [f64; 3] {
+    let n = ((d[0] * d[0] + d[1] * d[1]) + d[2] * d[2]).sqrt();
+    d.map(|x| x / n)
+}
+
+impl MapScenario {
+    /// The shipped default map (`scenarios/map.toml`).
+    pub fn default_map() -> Self {
+        Self::from_toml(DEFAULT_MAP, "scenarios/map.toml").expect("the shipped map parses")
+    }
+
+    /// Parses and validates a map scenario; `origin` names it in errors.
+    pub fn from_toml(text: &str, origin: &str) -> Result<Self, Error> {
+        let scenario: Self = toml::from_str(text)
+            .map_err(|e| Error::Config(format!("{origin}: {}", e.to_string().trim_end())))?;
+        scenario
+            .validate()
+            .map_err(|e| Error::Config(format!("{origin}: {e}")))?;
+        Ok(scenario)
+    }
+
+    pub fn from_file(path: &FsPath) -> Result<Self, Error> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| Error::Config(format!("cannot read scenario {}: {e}", path.display())))?;
+        Self::from_toml(&text, &path.display().to_string())
+    }
+
+    pub fn controller_kinds(&self) -> Vec<ControllerKind> {
+        self.controllers
+            .iter()
+            .map(|c| c.parse().expect("validated"))
+            .collect()
+    }
+
+    /// The model every point starts from: the defaults with `fixed` applied.
+    pub fn base_config(&self) -> Result<Config, String> {
+        let mut config = Config::default();
+        for (name, value) in &self.fixed {
+            match *value {
+                Fixed::One(x) => params::set_by_fmi_name(&mut config, name, x),
+                Fixed::Three(v) if !name.ends_with(']') => (0..3).try_for_each(|i| {
+                    params::set_by_fmi_name(&mut config, &format!("{name}[{}]", i + 1), v[i])
+                }),
+                Fixed::Three(_) => Err(format!("`fixed.{name}`: an element takes one number")),
+            }
+            .map_err(|e| format!("`fixed.{name}`: {e}"))?;
+        }
+        Ok(config)
+    }
+
+    /// The nominal run of `point`'s controller and parameters: the boundary's
+    /// reference, at the nominal deviation (in m as the study takes it) and u = 0.
+    pub fn reference(&self, point: &Point) -> Point {
+        let d = self.boundary.nominal_deviation_mm;
+        let n = ((d[0] * d[0] + d[1] * d[1]) + d[2] * d[2]).sqrt();
+        Point {
+            direction: unit(d),
+            deviation_mm: n,
+            deviation_m: d.map(|x| x * 1e-3),
+            mass_uncertainty: 0.0,
+            ..point.clone()
+        }
+    }
+
+    /// The model of one point.
+    pub fn config_for(&self, base: &Config, point: &Point) -> Config {
+        let mut config = base.clone();
+        for (name, value) in &point.params {
+            params::set_by_fmi_name(&mut config, name, *value).expect("validated");
+        }
+        config.initial_deviation = point.deviation_m.into();
+        config.plant.mass_uncertainty = point.mass_uncertainty;
+        config
+    }
+
+    /// The number of points in each dimension, outermost first: controllers, each
+    /// parameter axis, directions, deviation magnitudes, mass uncertainties.
+    pub fn shape(&self) -> Vec<usize> {
+        let mut shape = vec![self.controllers.len()];
+        shape.extend(self.params.values().map(|a| a.values().len()));
+        shape.push(self.directions.len());
+        shape.push(self.deviation_mm.values().len());
+        shape.push(self.mass_uncertainty.values().len());
+        shape
+    }
+
+    /// How many points the grid has, saturating.
+    pub fn len(&self) -> usize {
+        self.shape()
+            .into_iter()
+            .fold(1usize, |n, k| n.saturating_mul(k))
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Points in a mass line: consecutive indices share everything but the mass.
+    pub fn line_len(&self) -> usize {
+        self.mass_uncertainty.values().len()
+    }
+
+    /// The grid point at `index` (mass innermost, controller outermost).
+    pub fn point(&self, index: u64) -> Point {
+        let shape = self.shape();
+        let mut rest = index as usize;
+        let mut at = vec![0; shape.len()];
+        for (slot, n) in at.iter_mut().zip(&shape).rev() {
+            *slot = rest % n;
+            rest /= n;
+        }
+        let kinds = self.controller_kinds();
+        let params: Vec<(String, f64)> = self
+            .params
+            .iter()
+            .zip(&at[1..])
+            .map(|((name, axis), &i)| (name.clone(), axis.values()[i]))
+            .collect();
+        let n = shape.len();
+        let direction = unit(self.directions[at[n - 3]]);
+        let deviation_mm = self.deviation_mm.values()[at[n - 2]];
+        Point {
+            index,
+            controller: kinds[at[0]],
+            params,
+            direction,
+            deviation_mm,
+            deviation_m: direction.map(|u| (deviation_mm * u) * 1e-3),
+            mass_uncertainty: self.mass_uncertainty.values()[at[n - 1]],
+        }
+    }
+
+    /// Every point, in index order.
+    pub fn points(&self) -> impl Iterator<Item = Point> + '_ {
+        (0..self.len() as u64).map(|i| self.point(i))
+    }
+
+    fn validate(&self) -> Result<(), String> {
+        if self.controllers.is_empty() {
+            return Err("`controllers` must name at least one controller".into());
+        }
+        for c in &self.controllers {
+            c.parse::<ControllerKind>()
+                .map_err(|e| format!("`controllers`: {e}"))?;
+        }
+        self.mass_uncertainty.check("mass_uncertainty")?;
+        if let Some(u) = self
+            .mass_uncertainty
+            .values()
+            .into_iter()
+            .find(|u| *u <= -1.0)
+        {
+            return Err(format!(
+                "`mass_uncertainty`: {u} is out of range: the plant's masses are nominal × (1 + u), so u must exceed −1"
+            ));
+        }
+        self.deviation_mm.check("deviation_mm")?;
+        if self.directions.is_empty() {
+            return Err("`directions`: the axis is empty".into());
+        }
+        for d in &self.directions {
+            if d.iter().any(|x| !x.is_finite()) {
+                return Err(format!("`directions`: {d:?} is not a finite vector"));
+            }
+            if d.iter().all(|x| *x == 0.0) {
+                return Err("`directions`: the zero vector has no direction".into());
+            }
+        }
+        let reserved = |name: &str, table: &str| {
+            let base = name.split('[').next().unwrap_or(name);
+            if RESERVED.contains(&base) {
+                Err(format!(
+                    "`{table}.{name}`: the map sets `{base}` itself, or does not use it"
+                ))
+            } else {
+                Ok(())
+            }
+        };
+        for name in self.fixed.keys() {
+            reserved(name, "fixed")?;
+        }
+        let base = self.base_config()?;
+        base.validate().map_err(|e| format!("`fixed`: {e}"))?;
+        for (name, axis) in &self.params {
+            let key = format!("params.{name}");
+            reserved(name, "params")?;
+            axis.check(&key)?;
+            for x in axis.values() {
+                let mut config = base.clone();
+                params::set_by_fmi_name(&mut config, name, x)
+                    .map_err(|e| format!("`{key}`: {e}"))?;
+                config.validate().map_err(|e| format!("`{key}`: {e}"))?;
+            }
+        }
+        if !(self.boundary.factor.is_finite() && self.boundary.factor > 1.0) {
+            return Err(format!(
+                "`boundary.factor` = {}: must be a finite number above 1",
+                self.boundary.factor
+            ));
+        }
+        if self
+            .boundary
+            .nominal_deviation_mm
+            .iter()
+            .any(|x| !x.is_finite())
+        {
+            return Err("`boundary.nominal_deviation_mm`: not a finite vector".into());
+        }
+        if !(self.boundary.resolution.is_finite() && self.boundary.resolution > 0.0) {
+            return Err(format!(
+                "`boundary.resolution` = {}: must be a finite number above 0",
+                self.boundary.resolution
+            ));
+        }
+        let len = self.len();
+        if len > MAX_POINTS {
+            let mut keys = vec!["`controllers`".to_owned()];
+            keys.extend(self.params.keys().map(|k| format!("`params.{k}`")));
+            keys.extend(["`directions`", "`deviation_mm`", "`mass_uncertainty`"].map(String::from));
+            return Err(format!(
+                "the grid has {len} points, more than the limit of {MAX_POINTS} ({}); split it into several maps",
+                keys.join(" × ")
+            ));
+        }
+        Ok(())
+    }
+}

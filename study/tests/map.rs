@@ -1,0 +1,235 @@
+//! `quadleg map`: a grid point is the study's run, the bisection agrees with a
+//! dense scan, a diverging or failing run is a row, and bad grids are refused.
+
+use quadleg_study::ControllerKind;
+use quadleg_study::map::{self, Found, MapScenario, Status, boundary::Kept};
+use quadleg_study::study::{Scenario, run_case, scenario::Case};
+
+fn map(text: &str) -> MapScenario {
+    MapScenario::from_toml(text, "test").unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn a_grid_point_is_the_study_run_at_that_point() {
+    // Along x, 20 mm is exactly (20, 0, 0) mm, a deviation the study can run too.
+    let m = map(r#"
+        controllers = ["SMC", "TJ", "ATJ"]
+        mass_uncertainty = [0.0, 0.15]
+        deviation_mm = [20.0]
+        directions = [[2.0, 0.0, 0.0]]
+        [fixed]
+        "atj.omega_n" = 80.0
+    "#);
+    let mut study = Scenario::paper();
+    study.model.atj.omega_n = 80.0;
+    let rows = map::rows(&m, 0..m.len() as u64).unwrap();
+    assert_eq!(rows.len(), 6);
+    for row in rows {
+        let p = &row.point;
+        assert_eq!(p.deviation_m, [0.02, 0.0, 0.0]);
+        let case = Case {
+            deviation_mm: [20.0, 0.0, 0.0],
+            mass_uncertainty: p.mass_uncertainty,
+        };
+        let r = run_case(&study, p.controller, &case, false).unwrap().record;
+        assert_eq!(row.status, Status::Ok);
+        let o = row.outcome;
+        // Bit for bit: the same closed loop, the same summary.
+        assert_eq!(o.rmse, r.rmse, "{}", p.controller);
+        assert_eq!(o.rmse_norm, r.rmse_norm);
+        assert_eq!(o.energy, r.energy);
+        assert_eq!(o.overshoot, r.overshoot);
+        assert_eq!(o.peak_torque, r.peak_torque);
+    }
+}
+
+#[test]
+fn the_boundary_reference_is_the_study_nominal_run() {
+    let m = map(r#"
+        controllers = ["TJ"]
+        mass_uncertainty = [0.0]
+        deviation_mm = [1.0]
+        directions = [[1.0, 0.0, 0.0]]
+    "#);
+    let reference = m.reference(&m.point(0));
+    let row = map::row::run(
+        &m.config_for(&m.base_config().unwrap(), &reference),
+        reference,
+    );
+    let study = Scenario::paper();
+    let case = Case {
+        deviation_mm: study.nominal_deviation_mm,
+        mass_uncertainty: 0.0,
+    };
+    let nominal = run_case(&study, ControllerKind::TJ, &case, false)
+        .unwrap()
+        .record;
+    assert_eq!(row.outcome.rmse_norm, nominal.rmse_norm);
+}
+
+#[test]
+fn the_bisection_agrees_with_a_dense_scan() {
+    let m = map(r#"
+        controllers = ["SMC"]
+        mass_uncertainty = { from = 0.0, to = 0.3, count = 5 }
+        deviation_mm = [15.0]
+        directions = [[5.0, 1.0, -3.0]]
+    "#);
+    let result = map::run(&m, false, |_| Ok(())).unwrap();
+    let [b] = &result.boundaries[..] else {
+        panic!("one line")
+    };
+    assert_eq!(b.found, Found::Crossed);
+    assert!(b.above - b.below <= 0.001, "{b:?}");
+    // Every 0.05 % over the grid's bracket [0.15, 0.225]: the first run past the
+    // limit lies in the bisection's last bracket.
+    let step = 0.0005;
+    let dense = format!(
+        r#"
+        controllers = ["SMC"]
+        mass_uncertainty = {{ from = 0.15, to = 0.225, count = {} }}
+        deviation_mm = [15.0]
+        directions = [[5.0, 1.0, -3.0]]
+        "#,
+        (0.075 / step) as usize + 1
+    );
+    let dense = map(&dense);
+    let rows = map::rows(&dense, 0..dense.len() as u64).unwrap();
+    let first = rows
+        .iter()
+        .find(|r| r.exceeds(b.limit))
+        .expect("the dense scan crosses the limit")
+        .point
+        .mass_uncertainty;
+    assert!(
+        first > b.below - 1e-12 && first <= b.above + step,
+        "dense scan crosses at {first}, bisection brackets ({}, {}]",
+        b.below,
+        b.above
+    );
+    let last_within = rows
+        .iter()
+        .filter(|r| r.point.mass_uncertainty < first)
+        .all(|r| !r.exceeds(b.limit));
+    assert!(last_within, "the dense scan is monotone below its crossing");
+}
+
+#[test]
+fn a_diverging_or_unreachable_run_is_a_row_not_an_error() {
+    let m = map(r#"
+        controllers = ["ATJ"]
+        mass_uncertainty = [0.0]
+        deviation_mm = [15.0, 2000.0]
+        directions = [[5.0, 1.0, -3.0]]
+        [params]
+        control_period = [0.001, 0.01]
+    "#);
+    let dir = std::env::temp_dir().join(format!("quadleg-map-test-{}", std::process::id()));
+    let result = map::run_to(&m, &dir, false).unwrap();
+    let status: Vec<Status> = result.kept.iter().map(|k: &Kept| k.status).collect();
+    assert_eq!(
+        status,
+        [Status::Ok, Status::Failed, Status::Diverged, Status::Failed]
+    );
+    let csv = std::fs::read_to_string(dir.join("map.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 5, "a header and every row");
+    assert!(lines[2].contains("failed") && lines[2].contains("out of the leg's reach"));
+    assert!(lines[3].contains("diverged") && lines[3].contains(",NaN,"));
+    assert!(std::fs::metadata(dir.join("map.parquet")).unwrap().len() > 0);
+    let report = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    assert!(report.contains("Runs that diverged: 1; runs that could not start: 2."));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn bad_grids_are_refused_naming_the_key() {
+    let base = r#"
+        controllers = ["SMC"]
+        mass_uncertainty = [0.0, 0.1]
+        deviation_mm = [10.0]
+        directions = [[1.0, 0.0, 0.0]]
+    "#;
+    let with = |old: &str, new: &str| base.replace(old, new);
+    let cases = [
+        (with(r#"["SMC"]"#, "[]"), "`controllers`"),
+        (with(r#"["SMC"]"#, r#"["PID"]"#), "`controllers`"),
+        (
+            with("[0.0, 0.1]", "[]"),
+            "`mass_uncertainty`: the axis is empty",
+        ),
+        (
+            with("[0.0, 0.1]", "{ from = 0.0, to = 0.1, count = 0 }"),
+            "`mass_uncertainty`: count",
+        ),
+        (
+            with("[0.0, 0.1]", "[0.0, nan]"),
+            "`mass_uncertainty`: contains NaN",
+        ),
+        (
+            with("[0.0, 0.1]", "[-1.0]"),
+            "`mass_uncertainty`: -1 is out of range",
+        ),
+        (with("[10.0]", "[inf]"), "`deviation_mm`: contains inf"),
+        (
+            with("[[1.0, 0.0, 0.0]]", "[[0.0, 0.0, 0.0]]"),
+            "`directions`",
+        ),
+        (
+            format!("{base}\n[params]\n\"atj.omega_n\" = [-5.0]"),
+            "`params.atj.omega_n`",
+        ),
+        (
+            format!("{base}\n[params]\n\"tj.Kp[4]\" = [1.0]"),
+            "`params.tj.Kp[4]`",
+        ),
+        (
+            format!("{base}\n[params]\n\"no.such\" = [1.0]"),
+            "`params.no.such`",
+        ),
+        (
+            format!("{base}\n[params]\n\"deviation[1]\" = [1.0]"),
+            "`params.deviation[1]`",
+        ),
+        (
+            format!("{base}\n[fixed]\ncontrol_period = 1e300"),
+            "`fixed`",
+        ),
+        (
+            format!("{base}\n[fixed]\nio_delay = 0.5"),
+            "`fixed.io_delay`",
+        ),
+        (
+            format!("{base}\n[boundary]\nfactor = 0.5"),
+            "`boundary.factor`",
+        ),
+        (format!("{base}\nextra = 1"), "unknown field `extra`"),
+        (
+            with("[10.0]", "{ from = 0.0, to = 30.0, count = 1000 }")
+                .replace("[0.0, 0.1]", "{ from = 0.0, to = 0.5, count = 1001 }"),
+            "more than the limit of 1000000",
+        ),
+        (
+            with("[10.0]", "{ from = 0.0, to = 30.0, count = 1000000000000 }"),
+            "`deviation_mm`: count",
+        ),
+    ];
+    for (text, key) in cases {
+        match MapScenario::from_toml(&text, "bad.toml") {
+            Ok(_) => panic!("accepted:\n{text}"),
+            Err(e) => assert!(e.to_string().contains(key), "`{e}` should name {key}"),
+        }
+    }
+}
+
+#[test]
+fn the_default_map_is_the_issue_size() {
+    let m = MapScenario::default_map();
+    assert!(m.len() >= 3 * 41 * 41);
+    let u = m.mass_uncertainty.values();
+    let d = m.deviation_mm.values();
+    assert_eq!(
+        (u[0], u[u.len() - 1], d[0], d[d.len() - 1]),
+        (0.0, 0.5, 0.0, 30.0)
+    );
+}
