@@ -233,3 +233,22 @@ fn the_default_map_is_the_issue_size() {
         (0.0, 0.5, 0.0, 30.0)
     );
 }
+
+#[test]
+fn docs_map_md_lists_the_table_columns() {
+    let m = map(r#"
+        controllers = ["TJ"]
+        mass_uncertainty = [0.0]
+        deviation_mm = [1.0]
+        directions = [[1.0, 0.0, 0.0]]
+        [params]
+        "atj.omega_n" = [50.0]
+    "#);
+    let docs =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../docs/map.md")).unwrap();
+    let table = map::table::markdown(&m);
+    assert!(
+        docs.contains(&table),
+        "docs/map.md is stale; its column table should read:\n{table}"
+    );
+}

@@ -10,6 +10,7 @@ import re
 import signal
 import struct
 import subprocess
+import sys
 
 import numpy as np
 import pandas as pd
@@ -18,11 +19,14 @@ from conftest import FMU, QUADLEG, ROOT
 
 import quadleg
 
+# An integer axis, and a vector, a vector given one number and an element held fixed.
 SMALL = {
     "controllers": ["SMC", "TJ", "ATJ"],
     "mass_uncertainty": {"from": 0.0, "to": 0.3, "count": 4},
     "deviation_mm": {"from": 0.0, "to": 20.0, "count": 3},
     "directions": [[5.0, 1.0, -3.0]],
+    "params": {"io_delay": [0, 1]},
+    "fixed": {"atj.Kp_init": [700.0, 650.0, 600.0], "smc.eta": 12.0, "tj.Kd[2]": 8.0},
 }
 # 500 mm along -x puts the foot out of the leg's reach before the run starts; a
 # gain of 1e12 blows the dynamics up in the first ticks; SMC ignores that gain.
@@ -186,11 +190,21 @@ def small(client, tmp_path_factory):
 
 def test_the_map_on_a_cluster_is_the_rust_table_bit_for_bit(small, tmp_path):
     df, out, parquet, csv = small
-    assert len(df) == 36 and set(df["status"]) == {"ok"}
+    assert len(df) == 72 and set(df["status"]) == {"ok"}
     assert_same_table(df, parquet)
     assert_same_table(df, csv)
     quadleg.write_table(df, tmp_path)
     assert (tmp_path / "map.csv").read_bytes() == (out / "map.csv").read_bytes()
+
+
+def test_the_command_line_writes_the_rust_files(client, small, tmp_path):
+    _, out, parquet, _ = small
+    path = scenario_file(tmp_path, SMALL)
+    env = {**os.environ, "QUADLEG_FMU": str(FMU), "PYTHONPATH": str(ROOT / "python")}
+    args = ["-m", "quadleg", "map", path, "--scheduler", client.scheduler.address, "--out", tmp_path / "py"]
+    subprocess.run([sys.executable, *map(str, args)], env=env, check=True, timeout=600)
+    assert (tmp_path / "py/map.csv").read_bytes() == (out / "map.csv").read_bytes()
+    assert_same_table(pd.read_parquet(tmp_path / "py/map.parquet"), parquet)
 
 
 def test_a_worker_killed_mid_map_costs_no_row(client, small):

@@ -121,6 +121,7 @@ fn test() -> Result {
     platforms::aarch64_tests()?;
     let robot = cross::release_dir(Platform::Aarch64Linux);
     let python = venv()?;
+    install_package(&python)?;
     debian(&[
         ("stress-ng", "stress-ng"),
         ("check_urdf", "liburdfdom-tools"),
@@ -297,6 +298,12 @@ fn bench() -> Result {
     run(Command::new(&python)
         .arg("tests/python/bench_bridge.py")
         .current_dir(root()))?;
+    install_package(&python)?;
+    run(Command::new(&python)
+        .arg("tests/python/bench_map.py")
+        .arg(root().join("target/release/quadleg"))
+        .arg(&fmu)
+        .current_dir(root()))?;
     // The real-time benchmark plots its histograms; only it needs matplotlib.
     run(Command::new(&python).args([
         "-m",
@@ -366,6 +373,22 @@ fn venv() -> Result<PathBuf> {
         .arg(&requirements))?;
     fs::write(&stamp, wanted).map_err(|e| e.to_string())?;
     Ok(python)
+}
+
+/// The project's Python package (`quadleg.map`, `quadleg_ipc`), installed into
+/// the venv as a user would install it, so the tests use what pip installs; its
+/// dependencies come from the requirements.
+fn install_package(python: &Path) -> Result {
+    run(Command::new(python)
+        .args([
+            "-m",
+            "pip",
+            "install",
+            "--quiet",
+            "--disable-pip-version-check",
+            "--no-deps",
+        ])
+        .arg(root().join("python")))
 }
 
 /// Writes `text` to the tracked file `path` when it differs, and says so.

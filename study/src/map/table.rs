@@ -144,7 +144,7 @@ pub fn columns(scenario: &MapScenario) -> Vec<Column> {
         c.push(col(
             format!("peak_torque_{}", i + 1),
             Float,
-            format!("largest |τ| of joint {}, N·m", i + 1),
+            format!("largest absolute torque of joint {}, N·m", i + 1),
             Box::new(move |r| Cell::Float(r.outcome.peak_torque[i])),
         ));
     }
@@ -155,6 +155,20 @@ pub fn columns(scenario: &MapScenario) -> Vec<Column> {
         Box::new(|r| Cell::Text(&r.message)),
     ));
     c
+}
+
+/// The columns as a Markdown table, for `docs/map.md` (a test keeps it current).
+pub fn markdown(scenario: &MapScenario) -> String {
+    let mut s = String::from("| column | type | meaning |\n|---|---|---|\n");
+    for c in columns(scenario) {
+        let kind = match c.kind {
+            Kind::Int => "int64",
+            Kind::Float => "float64",
+            Kind::Text => "string",
+        };
+        s.push_str(&format!("| `{}` | {kind} | {} |\n", c.name, c.meaning));
+    }
+    s
 }
 
 fn io(path: &FsPath, e: impl std::fmt::Display) -> Error {
