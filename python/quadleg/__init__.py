@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from . import fmu_runner, table
+from . import fmu_runner
 from .model import Model
 from .scenario import Point, Scenario, ScenarioError
 from .scenario import load as _load

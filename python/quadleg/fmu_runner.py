@@ -3,11 +3,13 @@ each run is one instance, set up, initialized and stepped once over the path."""
 
 import atexit
 import hashlib
+import itertools
 import math
+import os
+import re
 import shutil
 import tempfile
 import threading
-from ctypes import byref, c_void_p
 from pathlib import Path
 
 from fmpy import calloc, extract, free
@@ -29,9 +31,8 @@ NAN = (math.nan,) * len(table.METRICS)
 # printf_safe), so a plain ctypes callback reads its text exactly. fmpy's logging
 # proxy is not used: it forwards to one global Python logger per process, which
 # would take over the logger of any other fmpy host in the process (the tests').
-_logs = {}
-_log_lock = threading.Lock()
-_keys = iter(range(1, 2**62))
+_logs = {}  # componentEnvironment -> that runner's log
+_keys = itertools.count(1)
 
 
 def _record(env, _instance, status, _category, message):
@@ -52,7 +53,8 @@ def unpacked(sha, fmu):
     path, or its bytes, which are written to a temporary file first."""
     with _unpack_lock:
         if sha not in _unpacked:
-            tmp = Path(tempfile.mkdtemp(prefix="quadleg-map-"))
+            # Named by the process, so whoever kills it can find what it left.
+            tmp = Path(tempfile.mkdtemp(prefix=f"quadleg-map-{os.getpid()}-"))
             atexit.register(shutil.rmtree, tmp, ignore_errors=True)
             if isinstance(fmu, bytes):
                 path = tmp / "QuadLegController.fmu"
@@ -67,9 +69,11 @@ def sha256(data):
 
 
 def error_message(log, exc):
-    """What a failed run's row says: the FMU's last logged error, else the exception."""
+    """What a failed run's row says: the FMU's last logged error without the FMI
+    call's name in front ("fmi2DoStep: "), which is the model's own message, as
+    `quadleg map` writes it; else the exception."""
     errors = [m for status, m in log if status >= ERROR]
-    return errors[-1] if errors else str(exc)
+    return re.sub(r"^fmi[23]\w+: ", "", errors[-1]) if errors else str(exc)
 
 
 def _round(x):
@@ -87,9 +91,16 @@ def settings(model, scenario, point):
     values["mass_uncertainty"] = point.mass_uncertainty
     values.update((f"deviation[{i}]", x) for i, x in enumerate(point.deviation_m, 1))
     duration, period = (values.get(n, model.parameters[n].start) for n in ("path.duration", "control_period"))
-    # One doStep covers the whole path, so it may take all of the run's ticks.
-    values["max_step_ticks"] = max(model.parameters["max_step_ticks"].start, _round(duration / period))
-    return values, duration
+    # One doStep covers the whole path when the FMU allows that many ticks in a
+    # step; a longer run takes several steps of whole periods, the same ticks.
+    ticks = _round(duration / period)
+    limit = model.parameters["max_step_ticks"]
+    per_step = min(max(limit.start, ticks), int(limit.max))
+    values["max_step_ticks"] = per_step
+    steps = [per_step * period] * (ticks // per_step)
+    if ticks % per_step:
+        steps.append((ticks % per_step) * period)
+    return values, steps
 
 
 class Runner:
@@ -100,13 +111,12 @@ class Runner:
         self.outputs = [model.outputs[o] for _, o in table.METRICS]
         self.log = []
         self.key = next(_keys)
-        with _log_lock:
-            _logs[self.key] = self.log
+        _logs[self.key] = self.log
         self.callbacks = fmi2CallbackFunctions()
         self.callbacks.logger = _LOGGER
         self.callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
         self.callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        self.callbacks.componentEnvironment = c_void_p(self.key)
+        self.callbacks.componentEnvironment = self.key
         self.fmu = FMU2Slave(guid=model.guid, unzipDirectory=unzipdir, modelIdentifier=model.identifier, instanceName="quadleg-map")
 
     def run(self, scenario, point):
@@ -116,7 +126,7 @@ class Runner:
         self.log.clear()
         status = "failed"
         try:
-            values, duration = settings(self.model, scenario, point)
+            values, steps = settings(self.model, scenario, point)
             p = self.model.parameters
             ints = {p[n].vr: v for n, v in values.items() if p[n].integer}
             reals = {p[n].vr: v for n, v in values.items() if not p[n].integer}
@@ -127,7 +137,10 @@ class Runner:
             self.fmu.enterInitializationMode()
             self.fmu.exitInitializationMode()
             status = "diverged"
-            self.fmu.doStep(0.0, duration)
+            t = 0.0
+            for h in steps:
+                self.fmu.doStep(t, h)
+                t += h
             return "ok", tuple(self.fmu.getReal(self.outputs)), ""
         except Exception as e:  # a run never takes the map down with it
             return status, NAN, error_message(self.log, e)
@@ -138,8 +151,7 @@ class Runner:
 
     def close(self):
         self.fmu.freeLibrary()
-        with _log_lock:
-            del _logs[self.key]
+        del _logs[self.key]
 
 
 def run_chunk(sha, fmu, scenario, start, stop):

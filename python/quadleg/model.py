@@ -39,7 +39,8 @@ class Model:
         for v in md.modelVariables:
             if v.causality == "parameter":
                 number = int if v.type in ("Integer", "Enumeration") else float if v.type == "Real" else str
-                parameters[v.name] = Variable(v.valueReference, v.type, number(v.start), _bound(v.min), _bound(v.max))
+                start = None if v.start is None else number(v.start)
+                parameters[v.name] = Variable(v.valueReference, v.type, start, _bound(v.min), _bound(v.max))
             elif v.causality == "output":
                 outputs[v.name] = v.valueReference
         (controller,) = [t for t in md.typeDefinitions if t.name == "Controller"]

@@ -14,7 +14,7 @@ MAX_POINTS = 1_000_000
 # the other plant modes, which a map does not use.
 RESERVED = {"controller", "plant", "mass_uncertainty", "deviation", "leg", "telemetry", "shm_timeout", "shm_spin", "max_step_ticks"}
 KEYS = {"controllers", "mass_uncertainty", "deviation_mm", "directions", "params", "fixed", "boundary"}
-BOUNDARY = {"factor": 2.0, "resolution": 0.001}
+BOUNDARY = {"factor": 2.0, "resolution": 0.001, "nominal_deviation_mm": [20.0, 4.0, -12.0]}
 
 
 class ScenarioError(ValueError):
@@ -50,8 +50,7 @@ class Scenario:
     deviation_mm: tuple
     mass_uncertainty: tuple
     fixed: tuple  # ((FMU parameter, value), ...)
-    factor: float
-    resolution: float
+    boundary: tuple  # (factor, resolution, nominal_deviation_mm): quadleg map's, read to refuse what it refuses
 
     @property
     def shape(self):
@@ -122,15 +121,16 @@ def _scenario(spec, model):
             for x in values:
                 _value(key, e, x, model)
         params.append(Param(name, tuple(elements), values))
-    boundary = _table("boundary", spec.get("boundary", {}))
+    boundary = {**BOUNDARY, **_table("boundary", spec.get("boundary", {}))}
     for k in boundary:
         if k not in BOUNDARY:
-            raise ScenarioError(f"`boundary.{k}`: unknown key, expected `factor` or `resolution`")
-    factor, resolution = (_number(f"boundary.{k}", boundary.get(k, d)) for k, d in BOUNDARY.items())
+            raise ScenarioError(f"`boundary.{k}`: unknown key, expected `factor`, `resolution` or `nominal_deviation_mm`")
+    factor, resolution = (_number(f"boundary.{k}", boundary[k]) for k in ("factor", "resolution"))
     if factor <= 1.0:
         raise ScenarioError(f"`boundary.factor` = {factor}: must be a finite number above 1")
     if resolution <= 0.0:
         raise ScenarioError(f"`boundary.resolution` = {resolution}: must be a finite number above 0")
+    nominal = _vector("boundary.nominal_deviation_mm", boundary["nominal_deviation_mm"])
     s = Scenario(
         controllers=_controllers(spec["controllers"], model),
         params=tuple(params),
@@ -138,8 +138,7 @@ def _scenario(spec, model):
         deviation_mm=_axis("deviation_mm", spec["deviation_mm"]),
         mass_uncertainty=mass,
         fixed=tuple(fixed.items()),
-        factor=factor,
-        resolution=resolution,
+        boundary=(factor, resolution, nominal),
     )
     if len(s) > MAX_POINTS:
         keys = " × ".join(["`controllers`", *(f"`params.{p.name}`" for p in s.params), "`directions`", "`deviation_mm`", "`mass_uncertainty`"])
@@ -207,14 +206,18 @@ def _directions(spec):
         raise ScenarioError("`directions`: the axis is empty")
     units = []
     for d in spec:
-        if not isinstance(d, list) or len(d) != 3:
-            raise ScenarioError(f"`directions`: {d!r} is not a 3-vector")
-        d = [_number("directions", x) for x in d]
+        d = _vector("directions", d)
         n = math.sqrt((d[0] * d[0] + d[1] * d[1]) + d[2] * d[2])
         if n == 0.0:
             raise ScenarioError("`directions`: the zero vector has no direction")
         units.append(tuple(x / n for x in d))
     return tuple(units)
+
+
+def _vector(key, v):
+    if not isinstance(v, list) or len(v) != 3:
+        raise ScenarioError(f"`{key}`: {v!r} is not a 3-vector")
+    return tuple(_number(key, x) for x in v)
 
 
 def _elements(key, name, model):

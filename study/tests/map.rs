@@ -252,3 +252,23 @@ fn docs_map_md_lists_the_table_columns() {
         "docs/map.md is stale; its column table should read:\n{table}"
     );
 }
+
+#[test]
+fn an_axis_with_a_stray_key_is_refused() {
+    for (axis, why) in [
+        (
+            "{ from = 0.0, to = 0.1, count = 2, step = 0.1 }",
+            "unknown field `step`",
+        ),
+        ("{ values = [0.0], count = 3 }", "not a mix or a part"),
+        ("{ from = 0.0, count = 3 }", "not a mix or a part"),
+    ] {
+        let text = format!(
+            "controllers = [\"SMC\"]\nmass_uncertainty = {axis}\ndeviation_mm = [1.0]\ndirections = [[1.0, 0.0, 0.0]]\n"
+        );
+        let e = MapScenario::from_toml(&text, "bad.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(why) && e.contains("mass_uncertainty"), "{e}");
+    }
+}

@@ -7,10 +7,13 @@ import json
 import math
 import os
 import re
+import shutil
 import signal
 import struct
 import subprocess
 import sys
+import tempfile
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -45,7 +48,7 @@ GRID = {
     "directions": [[5.0, 1.0, -3.0], [0.1, 0.2, 0.3], [0.0, 0.0, -1.0]],
     "params": {"atj.omega_n": [50.0, 100.0], "tj.Kp": {"from": 600.0, "to": 900.0, "count": 3}, "io_delay": [0, 1], "tj.Kd[2]": [7.0]},
     "fixed": {"control_period": 0.002, "atj.Kp_init": [700.0, 650.0, 600.0], "smc.eta": 12.0, "smc.lambda[3]": 9.0},
-    "boundary": {"factor": 3.0, "resolution": 0.01},
+    "boundary": {"factor": 3.0, "resolution": 0.01, "nominal_deviation_mm": [10.0, 2.0, -6.0]},
 }
 
 
@@ -114,6 +117,7 @@ BAD = [
     (with_(SMALL, deviation_mm={"values": [1.0], "count": 3}), "deviation_mm.count"),
     (with_(SMALL, boundary={"factor": 2.0, "tolerance": 0.1}), "boundary.tolerance"),
     (with_(SMALL, boundary={"factor": 1.0}), "boundary.factor"),
+    (with_(SMALL, boundary={"nominal_deviation_mm": [20.0, math.nan, -12.0]}), "boundary.nominal_deviation_mm"),
     (with_(SMALL, params={"atj.omega": [1.0]}), "params.atj.omega"),
     (with_(SMALL, params={"rmse_norm": [1.0]}), "params.rmse_norm"),
     (with_(SMALL, params={"tj.Kp[4]": [1.0]}), "params.tj.Kp[4]"),
@@ -222,11 +226,19 @@ def test_a_worker_killed_mid_map_costs_no_row(client, small):
 
     df = quadleg.map(SMALL, client=client, fmu=FMU, chunk_size=2, on_chunk=kill_a_busy_worker)
     assert killed and killed[0] not in client.run(os.getpid).values()
+    for left in Path(tempfile.gettempdir()).glob(f"quadleg-map-{killed[0]}-*"):
+        shutil.rmtree(left)
     assert_same_table(df, small[0])
 
 
-def test_failed_and_diverged_runs_are_rows_as_in_the_rust_table(tmp_path):
-    df = quadleg.map(FAILING, fmu=FMU)
+@pytest.fixture(scope="module")
+def failing(tmp_path_factory):
+    """(the table of FAILING, run in this process, and `quadleg map`'s)."""
+    return quadleg.map(FAILING, fmu=FMU), rust_map(tmp_path_factory.mktemp("failing"), FAILING)[1]
+
+
+def test_failed_and_diverged_runs_are_rows_as_in_the_rust_table(failing):
+    df, rust_table = failing
     assert df["index"].tolist() == list(range(16))
     assert set(df["status"]) == {"ok", "failed", "diverged"}
     bad = df["status"] != "ok"
@@ -235,11 +247,9 @@ def test_failed_and_diverged_runs_are_rows_as_in_the_rust_table(tmp_path):
     assert (df.loc[bad, "message"] != "").all() and (df.loc[~bad, "message"] == "").all()
     assert df.loc[df["status"] == "failed", "message"].str.contains("out of the leg's reach").all()
     assert df.loc[df["status"] == "diverged", "message"].str.contains("diverged").all()
-    _, parquet, _ = rust_map(tmp_path, FAILING)
-    assert_same_table(df, parquet, columns=[c for c in df.columns if c != "message"])
+    assert_same_table(df, rust_table, columns=[c for c in df.columns if c != "message"])
 
 
-def test_a_failed_runs_message_is_the_rust_tables(tmp_path):
-    df = quadleg.map(FAILING, fmu=FMU)
-    _, parquet, _ = rust_map(tmp_path, FAILING)
-    assert df["message"].tolist() == parquet["message"].tolist()
+def test_a_failed_runs_message_is_the_rust_tables(failing):
+    df, rust_table = failing
+    assert df["message"].tolist() == rust_table["message"].tolist()

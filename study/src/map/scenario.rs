@@ -39,12 +39,57 @@ pub const RESERVED: [&str; 9] = [
 
 /// One axis: evenly spaced (`{ from, to, count }`) or listed (`{ values }`, or a
 /// bare list).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum Axis {
     Range { from: f64, to: f64, count: usize },
     Values { values: Vec<f64> },
     List(Vec<f64>),
+}
+
+/// By hand rather than `untagged`, which would let unknown keys through and
+/// lose the reason a table does not fit.
+impl<'de> Deserialize<'de> for Axis {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = Axis;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a list of numbers, { from, to, count } or { values }")
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Axis, A::Error> {
+                let mut values = Vec::new();
+                while let Some(x) = seq.next_element()? {
+                    values.push(x);
+                }
+                Ok(Axis::List(values))
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Axis, A::Error> {
+                use serde::de::Error;
+                const FIELDS: &[&str] = &["from", "to", "count", "values"];
+                let (mut from, mut to, mut count, mut values) = (None, None, None, None);
+                while let Some(key) = map.next_key::<String>()? {
+                    match key.as_str() {
+                        "from" => from = Some(map.next_value()?),
+                        "to" => to = Some(map.next_value()?),
+                        "count" => count = Some(map.next_value()?),
+                        "values" => values = Some(map.next_value()?),
+                        other => return Err(A::Error::unknown_field(other, FIELDS)),
+                    }
+                }
+                match (from, to, count, values) {
+                    (Some(from), Some(to), Some(count), None) => {
+                        Ok(Axis::Range { from, to, count })
+                    }
+                    (None, None, None, Some(values)) => Ok(Axis::Values { values }),
+                    _ => Err(A::Error::custom(
+                        "an axis is { from, to, count } or { values }, not a mix or a part",
+                    )),
+                }
+            }
+        }
+        d.deserialize_any(Visitor)
+    }
 }
 
 impl Axis {
@@ -151,6 +196,7 @@ pub struct Point {
     pub index: u64,
     pub controller: ControllerKind,
     /// The parameter axes' values, in the scenario's (sorted) key order.
+    #[serde(serialize_with = "as_map")]
     pub params: Vec<(String, f64)>,
     /// The unit direction.
     pub direction: [f64; 3],
@@ -165,6 +211,11 @@ impl Point {
     pub fn deviation_components_mm(&self) -> [f64; 3] {
         self.direction.map(|u| self.deviation_mm * u)
     }
+}
+
+/// `--plan` prints the parameters as a JSON object, name to value.
+fn as_map<S: serde::Serializer>(params: &[(String, f64)], s: S) -> Result<S::Ok, S::Error> {
+    s.collect_map(params.iter().map(|(k, v)| (k, v)))
 }
 
 /// `d / |d|`, with the sum of squares in a fixed order that the Python copy repeats.
