@@ -1,8 +1,12 @@
-"""`python -m quadleg map SCENARIO [--scheduler ADDR] [--fmu F] [--out DIR]`: runs
-the map through the FMU, here or on a Dask scheduler, and writes DIR/map.csv (and
-DIR/map.parquet when pyarrow is installed) as `quadleg map` writes them."""
+"""`python -m quadleg map SCENARIO [--scheduler ADDR] [--fmu F] [--out DIR] [--report]`:
+runs the map through the FMU, here or on a Dask scheduler, and writes DIR/map.csv
+(and DIR/map.parquet when pyarrow is installed) as `quadleg map` writes them. With
+`--report`, `quadleg map --table` then adds the boundaries, heatmaps and report."""
 
 import argparse
+import os
+import shutil
+import subprocess
 import sys
 
 import quadleg
@@ -16,7 +20,16 @@ def main(argv=None):
     m.add_argument("--scheduler", metavar="ADDR", help="a Dask scheduler, e.g. tcp://host:8786; by default the map runs in this process")
     m.add_argument("--fmu", help="QuadLegController.fmu; by default $QUADLEG_FMU or the repository's target/fmu/")
     m.add_argument("--out", default="results/map", help="output directory [default: results/map]")
+    m.add_argument(
+        "--report",
+        action="store_true",
+        help="then write boundary.csv, the heatmaps and report.md with `quadleg map --table` "
+        "(the quadleg binary: $QUADLEG_BIN, else on PATH); the bisection's few runs are made there",
+    )
     args = parser.parse_args(argv)
+    quadleg_bin = os.environ.get("QUADLEG_BIN") or shutil.which("quadleg")
+    if args.report and not quadleg_bin:
+        parser.exit(2, "python -m quadleg: error: --report needs the quadleg binary: set QUADLEG_BIN or put it on PATH\n")
     client = None
     if args.scheduler:
         from distributed import Client
@@ -32,6 +45,12 @@ def main(argv=None):
     quadleg.write_table(df, args.out)
     bad = int((df["status"] != "ok").sum())
     print(f"{len(df)} runs, {bad} not ok: {args.out}/map.csv", file=sys.stderr)
+    if args.report:
+        table = os.path.join(args.out, "map.csv")
+        done = subprocess.run([quadleg_bin, "map", "--scenario", args.scenario, "--table", table, "--out", args.out, "--quiet"])
+        if done.returncode:
+            parser.exit(done.returncode, "python -m quadleg: error: `quadleg map --table` failed\n")
+        print(f"report: {args.out}/report.md", file=sys.stderr)
 
 
 if __name__ == "__main__":

@@ -272,3 +272,35 @@ fn an_axis_with_a_stray_key_is_refused() {
         assert!(e.contains(why) && e.contains("mass_uncertainty"), "{e}");
     }
 }
+
+#[test]
+fn a_table_made_elsewhere_gives_the_same_boundaries_and_report() {
+    let text = r#"
+        controllers = ["SMC", "TJ", "ATJ"]
+        mass_uncertainty = { from = 0.0, to = 0.3, count = 4 }
+        deviation_mm = [0.0, 25.0]
+        directions = [[5.0, 1.0, -3.0]]
+    "#;
+    let m = map(text);
+    let tmp = std::env::temp_dir().join(format!("quadleg-map-table-{}", std::process::id()));
+    let (ran, read) = (tmp.join("ran"), tmp.join("read"));
+    map::run_to(&m, &ran, false).unwrap();
+    map::report_table(&m, &ran.join("map.csv"), &read, false).unwrap();
+    for file in ["boundary.csv", "report.md"] {
+        assert_eq!(
+            std::fs::read_to_string(ran.join(file)).unwrap(),
+            std::fs::read_to_string(read.join(file)).unwrap(),
+            "{file}"
+        );
+    }
+    // Another scenario's table is refused, naming the first column that differs.
+    let other = map(&text.replace("25.0", "26.0"));
+    let e = map::report_table(&other, &ran.join("map.csv"), &read, false)
+        .err()
+        .expect("refused")
+        .to_string();
+    assert!(e.contains("`deviation_mm`"), "{e}");
+    let fewer = map(&text.replace("count = 4", "count = 3"));
+    assert!(map::report_table(&fewer, &ran.join("map.csv"), &read, false).is_err());
+    std::fs::remove_dir_all(&tmp).unwrap();
+}

@@ -202,12 +202,16 @@ def test_the_map_on_a_cluster_is_the_rust_table_bit_for_bit(small, tmp_path):
 
 
 def test_the_command_line_writes_the_rust_files(client, small, tmp_path):
+    """On the scheduler's address, then the report from that table: the same
+    files as `quadleg map` writes alone."""
     _, out, parquet, _ = small
     path = scenario_file(tmp_path, SMALL)
-    env = {**os.environ, "QUADLEG_FMU": str(FMU), "PYTHONPATH": str(ROOT / "python")}
-    args = ["-m", "quadleg", "map", path, "--scheduler", client.scheduler.address, "--out", tmp_path / "py"]
+    env = {**os.environ, "QUADLEG_FMU": str(FMU), "QUADLEG_BIN": str(QUADLEG), "PYTHONPATH": str(ROOT / "python")}
+    args = ["-m", "quadleg", "map", path, "--scheduler", client.scheduler.address, "--out", tmp_path / "py", "--report"]
     subprocess.run([sys.executable, *map(str, args)], env=env, check=True, timeout=600)
-    assert (tmp_path / "py/map.csv").read_bytes() == (out / "map.csv").read_bytes()
+    for name in ["map.csv", "boundary.csv", "report.md"]:
+        assert (tmp_path / "py" / name).read_bytes() == (out / name).read_bytes(), name
+    assert (tmp_path / "py/figures/map_rmse_0.png").stat().st_size > 0
     assert_same_table(pd.read_parquet(tmp_path / "py/map.parquet"), parquet)
 
 

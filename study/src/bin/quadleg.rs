@@ -53,6 +53,11 @@ enum Command {
         /// Print the grid's points as JSON lines and run nothing.
         #[arg(long)]
         plan: bool,
+        /// Take the grid's runs from this map.csv (from `python -m quadleg map`,
+        /// on a Dask cluster) instead of running them; the boundaries and the
+        /// report are made here.
+        #[arg(long, conflicts_with = "plan")]
+        table: Option<PathBuf>,
     },
     /// Print the default scenario, with every model parameter, as TOML.
     Defaults,
@@ -125,6 +130,7 @@ fn run(cli: Cli) -> Result<(), quadleg_study::Error> {
             out,
             quiet,
             plan,
+            table,
         } => {
             let scenario = match scenario {
                 Some(path) => MapScenario::from_file(&path)?,
@@ -144,7 +150,10 @@ fn run(cli: Cli) -> Result<(), quadleg_study::Error> {
                 return Ok(());
             }
             let start = Instant::now();
-            let map = map::run_to(&scenario, &out, !quiet)?;
+            let map = match table {
+                Some(table) => map::report_table(&scenario, &table, &out, !quiet)?,
+                None => map::run_to(&scenario, &out, !quiet)?,
+            };
             if !quiet {
                 eprintln!(
                     "quadleg: {} runs and {} for the boundaries in {:.1} s; report: {}",

@@ -100,6 +100,13 @@ pub fn run(
         start = end;
     }
     runs.finish_and_clear();
+    bound(scenario, kept, progress)
+}
+
+/// The map of a grid whose runs are already done, `kept` in index order: the
+/// nominal runs and every line's boundary.
+pub fn bound(scenario: &MapScenario, kept: Vec<Kept>, progress: bool) -> Result<Map, Error> {
+    let base = scenario.base_config().map_err(Error::Config)?;
     let line = scenario.line_len();
     // One nominal run per controller and plane: a plane's lines are contiguous.
     let per_plane = line * scenario.deviation_mm.values().len();
@@ -130,6 +137,23 @@ pub fn run(
         kept,
         boundaries,
     })
+}
+
+/// `quadleg map --table FILE`: the boundaries, figures and report of a table
+/// that was computed elsewhere (`python -m quadleg map` on a Dask cluster).
+/// The table must be this scenario's, row for row.
+pub fn report_table(
+    scenario: &MapScenario,
+    table: &FsPath,
+    out: &FsPath,
+    progress: bool,
+) -> Result<Map, Error> {
+    let kept = table::read_kept(scenario, table)?;
+    let io = |e: std::io::Error| Error::Config(format!("{}: {e}", out.display()));
+    std::fs::create_dir_all(out.join("figures")).map_err(io)?;
+    let map = bound(scenario, kept, progress)?;
+    report::write(&map, out)?;
+    Ok(map)
 }
 
 /// `quadleg map`: runs the map into `out` (replacing an earlier map there) and

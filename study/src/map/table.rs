@@ -14,7 +14,8 @@ use parquet::file::properties::WriterProperties;
 use parquet::file::writer::SerializedFileWriter;
 use parquet::schema::types::Type;
 
-use super::row::Row;
+use super::boundary::Kept;
+use super::row::{Row, Status};
 use super::scenario::MapScenario;
 use crate::Error;
 
@@ -285,6 +286,82 @@ impl TableWriter {
             .map_err(|e| io(&self.parquet_path, e))?;
         Ok(())
     }
+}
+
+/// What the map keeps of each row of a `map.csv` written elsewhere, checking
+/// that every row is this scenario's point: the same index, controller,
+/// parameters, deviation and mass, to the bit.
+pub fn read_kept(scenario: &MapScenario, path: &FsPath) -> Result<Vec<Kept>, Error> {
+    let bad = |what: String| Error::Config(format!("{}: {what}", path.display()));
+    let mut reader = csv::Reader::from_path(path).map_err(|e| bad(e.to_string()))?;
+    let columns = columns(scenario);
+    let header = reader.headers().map_err(|e| bad(e.to_string()))?.clone();
+    if !header.iter().eq(columns.iter().map(|c| c.name.as_str())) {
+        return Err(bad(
+            "its columns are not this scenario's (docs/map.md)".into()
+        ));
+    }
+    let len = scenario.len();
+    let mut kept = Vec::with_capacity(len);
+    let mut digits = ryu::Buffer::new();
+    for (i, record) in reader.records().enumerate() {
+        let record = record.map_err(|e| bad(e.to_string()))?;
+        if i >= len {
+            return Err(bad(format!("more rows than the grid's {len} points")));
+        }
+        let point = scenario.point(i as u64);
+        let key = Row {
+            point,
+            status: Status::Ok,
+            outcome: super::row::Outcome::NAN,
+            message: String::new(),
+        };
+        // The point's own columns, as this side would write them.
+        let own = columns.iter().take_while(|c| c.name != "status");
+        for (c, field) in own.zip(record.iter()) {
+            let mine = match (c.get)(&key) {
+                Cell::Int(n) => n.to_string(),
+                Cell::Float(x) => digits.format(x).to_owned(),
+                Cell::Text(s) => s.to_owned(),
+            };
+            if mine != field {
+                return Err(bad(format!(
+                    "row {i}: `{}` is {field}, but this scenario's point has {mine}",
+                    c.name
+                )));
+            }
+        }
+        let field = |name: &str| {
+            let at = columns
+                .iter()
+                .position(|c| c.name == name)
+                .expect("a column");
+            record.get(at).unwrap_or_default()
+        };
+        let number = |name: &str| {
+            field(name)
+                .parse::<f64>()
+                .map_err(|e| bad(format!("row {i}: `{name}`: {e}")))
+        };
+        let status = match field("status") {
+            "ok" => Status::Ok,
+            "diverged" => Status::Diverged,
+            "failed" => Status::Failed,
+            other => return Err(bad(format!("row {i}: `status` is `{other}`"))),
+        };
+        kept.push(Kept {
+            status,
+            rmse_norm: number("rmse_norm")?,
+            energy: number("energy")?,
+        });
+    }
+    if kept.len() != len {
+        return Err(bad(format!(
+            "{} rows for the grid's {len} points",
+            kept.len()
+        )));
+    }
+    Ok(kept)
 }
 
 fn schema(columns: &[Column]) -> Arc<Type> {
