@@ -20,9 +20,11 @@ __all__ = ["map", "load_scenario", "find_fmu", "Scenario", "Point", "ScenarioErr
 
 
 def find_fmu(fmu=None):
-    """The controller FMU: `fmu`, else $QUADLEG_FMU, else this repository's
-    `target/fmu/QuadLegController.fmu` (written by `cargo xtask fmu`)."""
-    path = Path(fmu or os.environ.get("QUADLEG_FMU") or Path(__file__).resolve().parents[2] / "target/fmu/QuadLegController.fmu")
+    """The controller FMU: `fmu`, else $QUADLEG_FMU, else the repository's
+    `target/fmu/QuadLegController.fmu` (written by `cargo xtask fmu`), looked for
+    under the working directory, then beside an editable install's source."""
+    found = (Path(d) / "target/fmu/QuadLegController.fmu" for d in (Path.cwd(), Path(__file__).resolve().parents[2]))
+    path = Path(fmu or os.environ.get("QUADLEG_FMU") or next((p for p in found if p.is_file()), "target/fmu/QuadLegController.fmu"))
     if not path.is_file():
         raise FileNotFoundError(f"{path}: no such FMU; pass fmu=PATH, set QUADLEG_FMU, or run `cargo xtask fmu` in the repository")
     return path

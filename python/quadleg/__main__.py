@@ -30,6 +30,12 @@ def main(argv=None):
     quadleg_bin = os.environ.get("QUADLEG_BIN") or shutil.which("quadleg")
     if args.report and not quadleg_bin:
         parser.exit(2, "python -m quadleg: error: --report needs the quadleg binary: set QUADLEG_BIN or put it on PATH\n")
+    if args.report:
+        # quadleg map refuses some grids that only the model can judge (open
+        # ranges, whole periods, the path's joins): ask it before the cluster runs.
+        done = subprocess.run([quadleg_bin, "map", "--scenario", args.scenario, "--plan"], stdout=subprocess.DEVNULL)
+        if done.returncode:
+            parser.exit(2, "python -m quadleg: error: `quadleg map` refuses this scenario (above)\n")
     client = None
     if args.scheduler:
         from distributed import Client

@@ -15,6 +15,7 @@ MAX_POINTS = 1_000_000
 RESERVED = {"controller", "plant", "mass_uncertainty", "deviation", "leg", "telemetry", "shm_timeout", "shm_spin", "max_step_ticks"}
 KEYS = {"controllers", "mass_uncertainty", "deviation_mm", "directions", "params", "fixed", "boundary"}
 BOUNDARY = {"factor": 2.0, "resolution": 0.001, "nominal_deviation_mm": [20.0, 4.0, -12.0]}
+MIN_RESOLUTION = 1e-9
 
 
 class ScenarioError(ValueError):
@@ -105,9 +106,18 @@ def _scenario(spec, model):
     if (u := next((u for u in mass if u <= -1.0), None)) is not None:
         raise ScenarioError(f"`mass_uncertainty`: {u} is out of range: the plant's masses are nominal × (1 + u), so u must exceed −1")
     fixed = {}
-    for name, value in _table("fixed", spec.get("fixed", {})).items():
+    set_by = {}  # FMU parameter -> the key that sets it: one key each, so order cannot matter
+
+    def owned(key, elements):
+        for e in elements:
+            if e in set_by:
+                raise ScenarioError(f"`{key}`: sets `{e}`, which `{set_by[e]}` sets too")
+            set_by[e] = key
+        return elements
+
+    for name, value in sorted(_table("fixed", spec.get("fixed", {})).items()):
         key = f"fixed.{name}"
-        elements = _elements(key, name, model)
+        elements = owned(key, _elements(key, name, model))
         values = value if isinstance(value, list) else [value] * len(elements)
         if isinstance(value, list) and (len(elements) == 1 or len(value) != len(elements)):
             raise ScenarioError(f"`{key}`: takes one number{'' if len(elements) == 1 else f' or {len(elements)}'}")
@@ -115,7 +125,7 @@ def _scenario(spec, model):
     params = []
     for name, axis in sorted(_table("params", spec.get("params", {})).items()):
         key = f"params.{name}"
-        elements = _elements(key, name, model)
+        elements = owned(key, _elements(key, name, model))
         values = _axis(key, axis)
         for e in elements:
             for x in values:
@@ -128,14 +138,21 @@ def _scenario(spec, model):
     factor, resolution = (_number(f"boundary.{k}", boundary[k]) for k in ("factor", "resolution"))
     if factor <= 1.0:
         raise ScenarioError(f"`boundary.factor` = {factor}: must be a finite number above 1")
-    if resolution <= 0.0:
-        raise ScenarioError(f"`boundary.resolution` = {resolution}: must be a finite number above 0")
+    if resolution < MIN_RESOLUTION:
+        raise ScenarioError(f"`boundary.resolution` = {resolution}: must be a finite number of at least {MIN_RESOLUTION}")
     nominal = _vector("boundary.nominal_deviation_mm", boundary["nominal_deviation_mm"])
+    _unit("boundary.nominal_deviation_mm", nominal)
+    deviation = _axis("deviation_mm", spec["deviation_mm"])
+    # Increasing, so that a mass line is a bisection's bracket (as quadleg map requires).
+    for key, values in (("mass_uncertainty", mass), ("deviation_mm", deviation)):
+        for a, b in zip(values, values[1:]):
+            if b <= a:
+                raise ScenarioError(f"`{key}`: the values must increase, but {b} follows {a}")
     s = Scenario(
         controllers=_controllers(spec["controllers"], model),
         params=tuple(params),
         directions=_directions(spec["directions"]),
-        deviation_mm=_axis("deviation_mm", spec["deviation_mm"]),
+        deviation_mm=deviation,
         mass_uncertainty=mass,
         fixed=tuple(fixed.items()),
         boundary=(factor, resolution, nominal),
@@ -204,14 +221,15 @@ def _directions(spec):
     """Each direction, normalised with the sum of squares in the Rust side's order."""
     if not isinstance(spec, list) or not spec:
         raise ScenarioError("`directions`: the axis is empty")
-    units = []
-    for d in spec:
-        d = _vector("directions", d)
-        n = math.sqrt((d[0] * d[0] + d[1] * d[1]) + d[2] * d[2])
-        if n == 0.0:
-            raise ScenarioError("`directions`: the zero vector has no direction")
-        units.append(tuple(x / n for x in d))
-    return tuple(units)
+    return tuple(_unit("directions", _vector("directions", d)) for d in spec)
+
+
+def _unit(key, d):
+    """`d / |d|`; its length must be a positive, finite double."""
+    n = math.sqrt((d[0] * d[0] + d[1] * d[1]) + d[2] * d[2])
+    if not (math.isfinite(n) and n > 0.0):
+        raise ScenarioError(f"`{key}`: {list(d)} has no direction: its length is not a positive finite number")
+    return tuple(x / n for x in d)
 
 
 def _vector(key, v):

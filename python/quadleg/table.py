@@ -100,6 +100,8 @@ def write(df, out):
         w.writerows((t(x) for t, x in zip(text, r)) for r in zip(*(df[c].tolist() for c in df.columns)))
     if importlib.util.find_spec("pyarrow"):
         df.to_parquet(out / "map.parquet", index=False)
+    else:  # an earlier map's Parquet would no longer be this table
+        (out / "map.parquet").unlink(missing_ok=True)
 
 
 def read_csv(path):

@@ -97,7 +97,7 @@ fn the_bisection_agrees_with_a_dense_scan() {
     let rows = map::rows(&dense, 0..dense.len() as u64).unwrap();
     let first = rows
         .iter()
-        .find(|r| r.exceeds(b.limit))
+        .find(|r| Kept::of(r).exceeds(b.limit))
         .expect("the dense scan crosses the limit")
         .point
         .mass_uncertainty;
@@ -110,7 +110,7 @@ fn the_bisection_agrees_with_a_dense_scan() {
     let last_within = rows
         .iter()
         .filter(|r| r.point.mass_uncertainty < first)
-        .all(|r| !r.exceeds(b.limit));
+        .all(|r| !Kept::of(r).exceeds(b.limit));
     assert!(last_within, "the dense scan is monotone below its crossing");
 }
 
@@ -212,6 +212,42 @@ fn bad_grids_are_refused_naming_the_key() {
         (
             with("[10.0]", "{ from = 0.0, to = 30.0, count = 1000000000000 }"),
             "`deviation_mm`: count",
+        ),
+        (
+            with("[0.0, 0.1]", "[0.1, 0.0]"),
+            "`mass_uncertainty`: the values must increase",
+        ),
+        (
+            with("[10.0]", "[10.0, 10.0]"),
+            "`deviation_mm`: the values must increase",
+        ),
+        (
+            with("[[1.0, 0.0, 0.0]]", "[[1e200, 1e200, 0.0]]"),
+            "`directions`",
+        ),
+        (
+            with("[[1.0, 0.0, 0.0]]", "[[1e-200, 0.0, 0.0]]"),
+            "`directions`",
+        ),
+        (
+            format!("{base}\n[boundary]\nresolution = 1e-20"),
+            "`boundary.resolution`",
+        ),
+        (
+            format!("{base}\n[boundary]\nnominal_deviation_mm = [0.0, 0.0, 0.0]"),
+            "`boundary.nominal_deviation_mm`",
+        ),
+        (
+            format!("{base}\n[params]\n\"tj.Kp[+1]\" = [1.0]"),
+            "`params.tj.Kp[+1]`",
+        ),
+        (
+            format!("{base}\n[fixed]\n\"tj.Kp\" = 1.0\n\"tj.Kp[1]\" = 2.0"),
+            "sets `tj.Kp[1]`, which",
+        ),
+        (
+            format!("{base}\n[params]\n\"tj.Kp[2]\" = [1.0]\n[fixed]\n\"tj.Kp\" = 1.0"),
+            "`params.tj.Kp[2]`: sets `tj.Kp[2]`, which `fixed.tj.Kp` sets too",
         ),
     ];
     for (text, key) in cases {

@@ -130,6 +130,14 @@ BAD = [
     *((with_(SMALL, params={name: [1.0]}), f"params.{name}") for name in ["controller", "mass_uncertainty", "deviation[2]", "leg", "shm_spin"]),
     *((with_(SMALL, fixed={name: 1.0}), f"fixed.{name}") for name in ["plant", "deviation", "telemetry", "shm_timeout", "max_step_ticks"]),
     (with_(SMALL, mass_uncertainty={"from": 0.0, "to": 1.0, "count": 1001}, deviation_mm={"from": 0.0, "to": 30.0, "count": 1000}), "controllers"),
+    (with_(SMALL, mass_uncertainty=[0.1, 0.0]), "mass_uncertainty"),
+    (with_(SMALL, deviation_mm=[5.0, 5.0]), "deviation_mm"),
+    (with_(SMALL, directions=[[1e200, 1e200, 0.0]]), "directions"),
+    (with_(SMALL, directions=[[1e-200, 0.0, 0.0]]), "directions"),
+    (with_(SMALL, boundary={"resolution": 1e-20}), "boundary.resolution"),
+    (with_(SMALL, boundary={"nominal_deviation_mm": [0.0, 0.0, 0.0]}), "boundary.nominal_deviation_mm"),
+    (with_(SMALL, fixed={"tj.Kp": 1.0, "tj.Kp[1]": 2.0}), "fixed.tj.Kp[1]"),
+    (with_(SMALL, params={"smc.eta[2]": [1.0]}), "params.smc.eta[2]"),  # SMALL fixes smc.eta
 ]
 
 

@@ -305,13 +305,12 @@ pub fn markdown() -> String {
     s
 }
 
-/// Sets the FMU parameter `name` (`control_period`, `tj.Kp[2]`, or `tj.Kp` for all
-/// three elements) in `config`: the robustness map names its axes this way, so a
-/// grid means the same to the FMU and to the study.
-pub fn set_by_fmi_name(config: &mut Config, name: &str, value: f64) -> Result<(), String> {
+/// The parameter that the FMU name `name` (`control_period`, `tj.Kp[2]`, or
+/// `tj.Kp` for all three elements) belongs to, and the elements it names.
+fn by_fmi_name(name: &str) -> Result<(&'static Param, std::ops::Range<usize>), String> {
     let (base, element) = match name.strip_suffix(']').and_then(|s| s.split_once('[')) {
-        Some((base, i)) => match i.parse::<usize>() {
-            Ok(i @ 1..=3) => (base, Some(i - 1)),
+        Some((base, i)) => match i {
+            "1" | "2" | "3" => (base, Some(i.as_bytes()[0] - b'1')),
             _ => return Err(format!("`{name}`: the element must be [1], [2] or [3]")),
         },
         None => (name, None),
@@ -320,28 +319,41 @@ pub fn set_by_fmi_name(config: &mut Config, name: &str, value: f64) -> Result<()
         .iter()
         .find(|p| p.fmi == base)
         .ok_or_else(|| format!("`{name}` is not an FMU parameter of the model"))?;
-    let elements = element.map_or(0..3, |i| i..i + 1);
+    let scalar = matches!(param.field, Field::Real(_) | Field::Count(_));
+    match (element, scalar) {
+        (Some(_), true) => Err(format!("`{name}`: `{base}` is a scalar, with no elements")),
+        (Some(i), false) => Ok((param, usize::from(i)..usize::from(i) + 1)),
+        (None, true) => Ok((param, 0..1)),
+        (None, false) => Ok((param, 0..3)),
+    }
+}
+
+/// The FMU variables that `name` sets: itself, or a vector's elements.
+pub fn fmi_elements(name: &str) -> Result<Vec<String>, String> {
+    let (param, elements) = by_fmi_name(name)?;
+    let all = param.fmi_names();
+    Ok(if all.len() == 1 {
+        all
+    } else {
+        all[elements].to_vec()
+    })
+}
+
+/// Sets the FMU parameter `name` (`control_period`, `tj.Kp[2]`, or `tj.Kp` for all
+/// three elements) in `config`: the robustness map names its axes this way, so a
+/// grid means the same to the FMU and to the study.
+pub fn set_by_fmi_name(config: &mut Config, name: &str, value: f64) -> Result<(), String> {
+    let (param, elements) = by_fmi_name(name)?;
     match param.field {
-        Field::Real(get) if element.is_none() => *get(config) = value,
-        Field::Count(get) if element.is_none() => {
+        Field::Real(get) => *get(config) = value,
+        Field::Count(get) => {
             if value.fract() != 0.0 || !(0.0..=f64::from(u32::MAX)).contains(&value) {
                 return Err(format!("`{name}` = {value}: must be a whole number"));
             }
             *get(config) = value as u32;
         }
-        Field::Real(_) | Field::Count(_) => {
-            return Err(format!("`{name}`: `{base}` is a scalar, with no elements"));
-        }
         Field::Vec3(get) | Field::Joints(get) => elements.for_each(|i| get(config)[i] = value),
         Field::Link(get) => elements.for_each(|i| *get(&mut config.leg.links[i]) = value),
     }
     Ok(())
-}
-
-/// Whether the FMU parameter `name` holds a whole number (an FMI Integer).
-pub fn is_count(name: &str) -> bool {
-    let base = name.split('[').next().unwrap_or(name);
-    PARAMS
-        .iter()
-        .any(|p| p.fmi == base && matches!(p.field, Field::Count(_)))
 }

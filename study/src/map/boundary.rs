@@ -30,7 +30,9 @@ impl Kept {
         }
     }
 
-    fn exceeds(&self, limit: f64) -> bool {
+    /// Whether this run counts as past the boundary: it did not finish, or its
+    /// RMSE norm exceeds `limit`.
+    pub fn exceeds(&self, limit: f64) -> bool {
         self.status != Status::Ok || self.rmse_norm > limit
     }
 }
@@ -110,8 +112,13 @@ pub fn find(
     let mut runs = 0;
     while above - below > scenario.boundary.resolution {
         let mid = below + (above - below) / 2.0;
+        // Doubles too close to split: the bracket is as narrow as it can be.
+        if mid <= below || mid >= above {
+            break;
+        }
         runs += 1;
-        if row::run(&scenario.config_for(base, &at(mid)), at(mid)).exceeds(limit) {
+        let row = row::run(&scenario.config_for(base, &at(mid)), at(mid));
+        if Kept::of(&row).exceeds(limit) {
             above = mid;
         } else {
             below = mid;

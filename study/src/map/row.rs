@@ -73,22 +73,17 @@ pub struct Row {
     pub message: String,
 }
 
-impl Row {
-    /// Whether this run counts as past the boundary: it did not finish, or its
-    /// RMSE norm exceeds `limit`.
-    pub fn exceeds(&self, limit: f64) -> bool {
-        self.status != Status::Ok || self.outcome.rmse_norm > limit
-    }
-}
-
 /// Runs one point over the path's duration, as the study runs a case, keeping
-/// only the summary. A panic in the model is a failed row, not a lost map.
+/// only the summary. A panic in the model is a row too, not a lost map: failed
+/// before the run started, diverged after.
 pub fn run(config: &Config, point: Point) -> Row {
+    let started = std::cell::Cell::new(false);
     let ended = catch_unwind(AssertUnwindSafe(|| {
         let mut sim = match ClosedLoop::new(config, point.controller) {
             Ok(sim) => sim,
             Err(e) => return (Status::Failed, Outcome::NAN, e.to_string()),
         };
+        started.set(true);
         for _ in 0..config.ticks() {
             if let Err(e) = sim.tick() {
                 return (Status::Diverged, Outcome::NAN, e.to_string());
@@ -106,11 +101,12 @@ pub fn run(config: &Config, point: Point) -> Row {
             .map(|s| (*s).to_owned())
             .or_else(|| panic.downcast_ref::<String>().cloned())
             .unwrap_or_else(|| "a panic".into());
-        (
-            Status::Failed,
-            Outcome::NAN,
-            format!("the model panicked: {what}"),
-        )
+        let status = if started.get() {
+            Status::Diverged
+        } else {
+            Status::Failed
+        };
+        (status, Outcome::NAN, format!("the model panicked: {what}"))
     });
     Row {
         point,

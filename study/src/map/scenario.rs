@@ -19,6 +19,10 @@ use crate::control::ControllerKind;
 /// The default map scenario, shipped in the repository and compiled in.
 pub const DEFAULT_MAP: &str = include_str!("../../../scenarios/map.toml");
 
+/// The finest boundary resolution: far above a double's spacing near any mass
+/// a map can take, so every bisection step narrows the bracket.
+pub const MIN_RESOLUTION: f64 = 1e-9;
+
 /// The most grid points one map may have: the map keeps 24 bytes per point for
 /// its figures and boundaries (24 MB at the limit), and streams everything else.
 pub const MAX_POINTS: usize = 1_000_000;
@@ -146,10 +150,11 @@ pub enum Fixed {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct BoundarySettings {
-    /// The boundary is where the RMSE norm first exceeds `factor` × the line's
-    /// RMSE norm at zero mass uncertainty (claim 5's rule).
+    /// The boundary is where the RMSE norm first exceeds `factor` × the nominal
+    /// run's (claim 5's rule).
     pub factor: f64,
-    /// The bisection stops when the bracket is this narrow, in mass uncertainty.
+    /// The bisection stops when the bracket is this narrow, in mass uncertainty
+    /// (at least [`MIN_RESOLUTION`]).
     pub resolution: f64,
     /// Where a controller's nominal run starts, in mm: its RMSE norm there at
     /// u = 0, with the plane's parameters, is the value the limit multiplies
@@ -188,6 +193,18 @@ pub struct MapScenario {
     pub fixed: BTreeMap<String, Fixed>,
     #[serde(default)]
     pub boundary: BoundarySettings,
+    /// The axes' values, expanded once: a point is looked up for every run.
+    #[serde(skip)]
+    axes: std::sync::OnceLock<Axes>,
+}
+
+/// Every axis's values, outermost first.
+#[derive(Clone, Debug, PartialEq)]
+struct Axes {
+    params: Vec<Vec<f64>>,
+    directions: Vec<[f64; 3]>,
+    deviation_mm: Vec<f64>,
+    mass_uncertainty: Vec<f64>,
 }
 
 /// One grid point, everything a run needs besides the scenario's fixed model.
@@ -218,10 +235,27 @@ fn as_map<S: serde::Serializer>(params: &[(String, f64)], s: S) -> Result<S::Ok,
     s.collect_map(params.iter().map(|(k, v)| (k, v)))
 }
 
-/// `d / |d|`, with the sum of squares in a fixed order that the Python copy repeats.
+/// `|d|`, with the sum of squares in a fixed order that the Python copy repeats.
+fn norm(d: [f64; 3]) -> f64 {
+    ((d[0] * d[0] + d[1] * d[1]) + d[2] * d[2]).sqrt()
+}
+
+/// `d / |d|`.
 fn unit(d: [f64; 3]) -> [f64; 3] {
-    let n = ((d[0] * d[0] + d[1] * d[1]) + d[2] * d[2]).sqrt();
+    let n = norm(d);
     d.map(|x| x / n)
+}
+
+/// A direction must have a length that is a positive, finite double.
+fn check_direction(key: &str, d: [f64; 3]) -> Result<(), String> {
+    let n = norm(d);
+    if d.iter().all(|x| x.is_finite()) && n.is_finite() && n > 0.0 {
+        Ok(())
+    } else {
+        Err(format!(
+            "`{key}`: {d:?} has no direction: its length is not a positive finite number"
+        ))
+    }
 }
 
 impl MapScenario {
@@ -273,10 +307,9 @@ impl MapScenario {
     /// reference, at the nominal deviation (in m as the study takes it) and u = 0.
     pub fn reference(&self, point: &Point) -> Point {
         let d = self.boundary.nominal_deviation_mm;
-        let n = ((d[0] * d[0] + d[1] * d[1]) + d[2] * d[2]).sqrt();
         Point {
             direction: unit(d),
-            deviation_mm: n,
+            deviation_mm: norm(d),
             deviation_m: d.map(|x| x * 1e-3),
             mass_uncertainty: 0.0,
             ..point.clone()
@@ -294,14 +327,24 @@ impl MapScenario {
         config
     }
 
+    fn axes(&self) -> &Axes {
+        self.axes.get_or_init(|| Axes {
+            params: self.params.values().map(Axis::values).collect(),
+            directions: self.directions.iter().copied().map(unit).collect(),
+            deviation_mm: self.deviation_mm.values(),
+            mass_uncertainty: self.mass_uncertainty.values(),
+        })
+    }
+
     /// The number of points in each dimension, outermost first: controllers, each
     /// parameter axis, directions, deviation magnitudes, mass uncertainties.
     pub fn shape(&self) -> Vec<usize> {
+        let axes = self.axes();
         let mut shape = vec![self.controllers.len()];
-        shape.extend(self.params.values().map(|a| a.values().len()));
-        shape.push(self.directions.len());
-        shape.push(self.deviation_mm.values().len());
-        shape.push(self.mass_uncertainty.values().len());
+        shape.extend(axes.params.iter().map(Vec::len));
+        shape.push(axes.directions.len());
+        shape.push(axes.deviation_mm.len());
+        shape.push(axes.mass_uncertainty.len());
         shape
     }
 
@@ -318,7 +361,7 @@ impl MapScenario {
 
     /// Points in a mass line: consecutive indices share everything but the mass.
     pub fn line_len(&self) -> usize {
-        self.mass_uncertainty.values().len()
+        self.axes().mass_uncertainty.len()
     }
 
     /// The grid point at `index` (mass innermost, controller outermost).
@@ -330,24 +373,25 @@ impl MapScenario {
             *slot = rest % n;
             rest /= n;
         }
-        let kinds = self.controller_kinds();
+        let axes = self.axes();
         let params: Vec<(String, f64)> = self
             .params
-            .iter()
+            .keys()
+            .zip(&axes.params)
             .zip(&at[1..])
-            .map(|((name, axis), &i)| (name.clone(), axis.values()[i]))
+            .map(|((name, values), &i)| (name.clone(), values[i]))
             .collect();
         let n = shape.len();
-        let direction = unit(self.directions[at[n - 3]]);
-        let deviation_mm = self.deviation_mm.values()[at[n - 2]];
+        let direction = axes.directions[at[n - 3]];
+        let deviation_mm = axes.deviation_mm[at[n - 2]];
         Point {
             index,
-            controller: kinds[at[0]],
+            controller: self.controllers[at[0]].parse().expect("validated"),
             params,
             direction,
             deviation_mm,
             deviation_m: direction.map(|u| (deviation_mm * u) * 1e-3),
-            mass_uncertainty: self.mass_uncertainty.values()[at[n - 1]],
+            mass_uncertainty: axes.mass_uncertainty[at[n - 1]],
         }
     }
 
@@ -376,16 +420,24 @@ impl MapScenario {
             ));
         }
         self.deviation_mm.check("deviation_mm")?;
+        // Increasing, so that a mass line is a bisection's bracket and a heatmap's
+        // cells do not overlap.
+        for (key, axis) in [
+            ("mass_uncertainty", &self.mass_uncertainty),
+            ("deviation_mm", &self.deviation_mm),
+        ] {
+            if let Some(w) = axis.values().windows(2).find(|w| w[1] <= w[0]) {
+                return Err(format!(
+                    "`{key}`: the values must increase, but {} follows {}",
+                    w[1], w[0]
+                ));
+            }
+        }
         if self.directions.is_empty() {
             return Err("`directions`: the axis is empty".into());
         }
         for d in &self.directions {
-            if d.iter().any(|x| !x.is_finite()) {
-                return Err(format!("`directions`: {d:?} is not a finite vector"));
-            }
-            if d.iter().all(|x| *x == 0.0) {
-                return Err("`directions`: the zero vector has no direction".into());
-            }
+            check_direction("directions", *d)?;
         }
         let reserved = |name: &str, table: &str| {
             let base = name.split('[').next().unwrap_or(name);
@@ -397,15 +449,38 @@ impl MapScenario {
                 Ok(())
             }
         };
-        for name in self.fixed.keys() {
-            reserved(name, "fixed")?;
+        // Each FMU variable is set by one key at most, so no order of applying
+        // them can matter (the Python side applies them in file order).
+        let mut set_by: BTreeMap<String, String> = BTreeMap::new();
+        let keys = self.fixed.keys().map(|k| ("fixed", k));
+        for (table, name) in keys.chain(self.params.keys().map(|k| ("params", k))) {
+            reserved(name, table)?;
+            let key = format!("{table}.{name}");
+            for element in params::fmi_elements(name).map_err(|e| format!("`{key}`: {e}"))? {
+                if let Some(other) = set_by.insert(element.clone(), key.clone()) {
+                    return Err(format!(
+                        "`{key}`: sets `{element}`, which `{other}` sets too"
+                    ));
+                }
+            }
+        }
+        for (name, axis) in &self.params {
+            axis.check(&format!("params.{name}"))?;
+        }
+        let len = self.len();
+        if len > MAX_POINTS {
+            let mut keys = vec!["`controllers`".to_owned()];
+            keys.extend(self.params.keys().map(|k| format!("`params.{k}`")));
+            keys.extend(["`directions`", "`deviation_mm`", "`mass_uncertainty`"].map(String::from));
+            return Err(format!(
+                "the grid has {len} points, more than the limit of {MAX_POINTS} ({}); split it into several maps",
+                keys.join(" × ")
+            ));
         }
         let base = self.base_config()?;
         base.validate().map_err(|e| format!("`fixed`: {e}"))?;
         for (name, axis) in &self.params {
             let key = format!("params.{name}");
-            reserved(name, "params")?;
-            axis.check(&key)?;
             for x in axis.values() {
                 let mut config = base.clone();
                 params::set_by_fmi_name(&mut config, name, x)
@@ -419,28 +494,14 @@ impl MapScenario {
                 self.boundary.factor
             ));
         }
-        if self
-            .boundary
-            .nominal_deviation_mm
-            .iter()
-            .any(|x| !x.is_finite())
-        {
-            return Err("`boundary.nominal_deviation_mm`: not a finite vector".into());
-        }
-        if !(self.boundary.resolution.is_finite() && self.boundary.resolution > 0.0) {
+        check_direction(
+            "boundary.nominal_deviation_mm",
+            self.boundary.nominal_deviation_mm,
+        )?;
+        if !(self.boundary.resolution.is_finite() && self.boundary.resolution >= MIN_RESOLUTION) {
             return Err(format!(
-                "`boundary.resolution` = {}: must be a finite number above 0",
+                "`boundary.resolution` = {}: must be a finite number of at least {MIN_RESOLUTION}",
                 self.boundary.resolution
-            ));
-        }
-        let len = self.len();
-        if len > MAX_POINTS {
-            let mut keys = vec!["`controllers`".to_owned()];
-            keys.extend(self.params.keys().map(|k| format!("`params.{k}`")));
-            keys.extend(["`directions`", "`deviation_mm`", "`mass_uncertainty`"].map(String::from));
-            return Err(format!(
-                "the grid has {len} points, more than the limit of {MAX_POINTS} ({}); split it into several maps",
-                keys.join(" × ")
             ));
         }
         Ok(())
