@@ -305,14 +305,7 @@ fn bench() -> Result {
         .arg(&fmu)
         .current_dir(root()))?;
     // The real-time benchmark plots its histograms; only it needs matplotlib.
-    run(Command::new(&python).args([
-        "-m",
-        "pip",
-        "install",
-        "--quiet",
-        "--disable-pip-version-check",
-        "matplotlib==3.11.2",
-    ]))?;
+    run(pip_install(&python).arg("matplotlib==3.11.2"))?;
     run(Command::new(&python)
         .arg("tests/python/bench_realtime.py")
         .current_dir(root()))
@@ -361,16 +354,7 @@ fn venv() -> Result<PathBuf> {
     }
     let system = env::var_os("QUADLEG_PYTHON").unwrap_or_else(|| "python3".into());
     run(Command::new(system).args(["-m", "venv"]).arg(&venv))?;
-    run(Command::new(&python)
-        .args([
-            "-m",
-            "pip",
-            "install",
-            "--quiet",
-            "--disable-pip-version-check",
-            "-r",
-        ])
-        .arg(&requirements))?;
+    run(pip_install(&python).arg("-r").arg(&requirements))?;
     fs::write(&stamp, wanted).map_err(|e| e.to_string())?;
     Ok(python)
 }
@@ -379,16 +363,22 @@ fn venv() -> Result<PathBuf> {
 /// the venv as a user would install it, so the tests use what pip installs; its
 /// dependencies come from the requirements.
 fn install_package(python: &Path) -> Result {
-    run(Command::new(python)
-        .args([
-            "-m",
-            "pip",
-            "install",
-            "--quiet",
-            "--disable-pip-version-check",
-            "--no-deps",
-        ])
+    run(pip_install(python)
+        .arg("--no-deps")
         .arg(root().join("python")))
+}
+
+/// `python -m pip install`, quietly; the caller adds what to install.
+fn pip_install(python: &Path) -> Command {
+    let mut pip = Command::new(python);
+    pip.args([
+        "-m",
+        "pip",
+        "install",
+        "--quiet",
+        "--disable-pip-version-check",
+    ]);
+    pip
 }
 
 /// Writes `text` to the tracked file `path` when it differs, and says so.

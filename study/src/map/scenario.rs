@@ -15,6 +15,7 @@ use serde::{Deserialize, Serialize};
 use crate::Error;
 use crate::config::{Config, params};
 use crate::control::ControllerKind;
+use crate::study::scenario;
 
 /// The default map scenario, shipped in the repository and compiled in.
 pub const DEFAULT_MAP: &str = include_str!("../../../scenarios/map.toml");
@@ -266,18 +267,11 @@ impl MapScenario {
 
     /// Parses and validates a map scenario; `origin` names it in errors.
     pub fn from_toml(text: &str, origin: &str) -> Result<Self, Error> {
-        let scenario: Self = toml::from_str(text)
-            .map_err(|e| Error::Config(format!("{origin}: {}", e.to_string().trim_end())))?;
-        scenario
-            .validate()
-            .map_err(|e| Error::Config(format!("{origin}: {e}")))?;
-        Ok(scenario)
+        scenario::parse_checked(text, origin, Self::validate)
     }
 
     pub fn from_file(path: &FsPath) -> Result<Self, Error> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| Error::Config(format!("cannot read scenario {}: {e}", path.display())))?;
-        Self::from_toml(&text, &path.display().to_string())
+        Self::from_toml(&scenario::read(path)?, &path.display().to_string())
     }
 
     pub fn controller_kinds(&self) -> Vec<ControllerKind> {

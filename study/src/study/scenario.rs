@@ -55,18 +55,11 @@ impl Scenario {
 
     /// Parses and validates a scenario; `origin` names it in errors.
     pub fn from_toml(text: &str, origin: &str) -> Result<Self, Error> {
-        let scenario: Self = toml::from_str(text)
-            .map_err(|e| Error::Config(format!("{origin}: {}", e.to_string().trim_end())))?;
-        scenario
-            .validate()
-            .map_err(|e| Error::Config(format!("{origin}: {e}")))?;
-        Ok(scenario)
+        parse_checked(text, origin, Self::validate)
     }
 
     pub fn from_file(path: &FsPath) -> Result<Self, Error> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| Error::Config(format!("cannot read scenario {}: {e}", path.display())))?;
-        Self::from_toml(&text, &path.display().to_string())
+        Self::from_toml(&read(path)?, &path.display().to_string())
     }
 
     /// The controllers, parsed; an unknown name is an error that lists the valid ones.
@@ -149,6 +142,25 @@ impl Scenario {
 pub struct Case {
     pub deviation_mm: [f64; 3],
     pub mass_uncertainty: f64,
+}
+
+/// A scenario file's text as `T`, checked by `validate`; `origin` names the file
+/// in every error. The study's and the map's scenarios are both read this way.
+pub fn parse_checked<T: serde::de::DeserializeOwned, E: std::fmt::Display>(
+    text: &str,
+    origin: &str,
+    validate: impl FnOnce(&T) -> Result<(), E>,
+) -> Result<T, Error> {
+    let scenario: T = toml::from_str(text)
+        .map_err(|e| Error::Config(format!("{origin}: {}", e.to_string().trim_end())))?;
+    validate(&scenario).map_err(|e| Error::Config(format!("{origin}: {e}")))?;
+    Ok(scenario)
+}
+
+/// A scenario file's text.
+pub fn read(path: &FsPath) -> Result<String, Error> {
+    std::fs::read_to_string(path)
+        .map_err(|e| Error::Config(format!("cannot read scenario {}: {e}", path.display())))
 }
 
 fn mm(v: [f64; 3]) -> Vec3 {
