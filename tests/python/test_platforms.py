@@ -29,6 +29,9 @@ FMI2_FOLDER = {"x86_64-linux": "linux64", "aarch64-linux": "aarch64-linux", "x86
 EXTENSION = {"x86_64-linux": "so", "aarch64-linux": "so", "x86_64-windows": "dll"}
 # The relative agreement each platform must reach with the native run.
 RELATIVE = 1e-12
+# A running extreme of a signal carries that signal's rounding, not its own: the
+# overshoot (a maximum of ±e, often near zero) is judged on the scale of e.
+SCALE_OF = {f"overshoot[{i}]": f"e[{i}]" for i in (1, 2, 3)}
 # Seconds an emulated run may take before the test calls it hung.
 LIMIT = 600
 
@@ -190,6 +193,11 @@ def agree(native, other, platform):
     assert a.keys() == b.keys(), f"{platform}: not the same steps"
     width = max(len(v) for v in a.values())
     scale = [max((abs(v[i]) for v in a.values() if i < len(v)), default=0.0) or 1.0 for i in range(width)]
+    names = [w for w in wa if w.startswith("outputs ")]
+    outputs = names[0].split(" ")[1:] if names else []
+    for i, name in enumerate(outputs):
+        if name in SCALE_OF:
+            scale[i] = max(scale[i], scale[outputs.index(SCALE_OF[name])])
     worst = 0.0
     for tag, xs in a.items():
         ys = b[tag]
