@@ -52,10 +52,7 @@ fn the_boundary_reference_is_the_study_nominal_run() {
         directions = [[1.0, 0.0, 0.0]]
     "#);
     let reference = m.reference(&m.point(0));
-    let row = map::row::run(
-        &m.config_for(&m.base_config().unwrap(), &reference),
-        reference,
-    );
+    let row = map::row::run_point(&m, &m.base_config().unwrap(), reference);
     let study = Scenario::paper();
     let case = Case {
         deviation_mm: study.nominal_deviation_mm,

@@ -117,7 +117,7 @@ pub fn find(
             break;
         }
         runs += 1;
-        let row = row::run(&scenario.config_for(base, &at(mid)), at(mid));
+        let row = row::run_point(scenario, base, at(mid));
         if Kept::of(&row).exceeds(limit) {
             above = mid;
         } else {

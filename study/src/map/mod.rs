@@ -66,7 +66,7 @@ pub fn rows(scenario: &MapScenario, range: std::ops::Range<u64>) -> Result<Vec<R
         .into_par_iter()
         .map(|i| {
             let point = scenario.point(i);
-            row::run(&scenario.config_for(&base, &point), point)
+            row::run_point(scenario, &base, point)
         })
         .collect())
 }
@@ -90,7 +90,7 @@ pub fn run(
             .into_par_iter()
             .map(|i| {
                 let point = scenario.point(i);
-                let row = row::run(&scenario.config_for(&base, &point), point);
+                let row = row::run_point(scenario, &base, point);
                 runs.inc(1);
                 row
             })
@@ -114,7 +114,7 @@ pub fn bound(scenario: &MapScenario, kept: Vec<Kept>, progress: bool) -> Result<
         .into_par_iter()
         .map(|p| {
             let point = scenario.reference(&scenario.point((p * per_plane) as u64));
-            Kept::of(&row::run(&scenario.config_for(&base, &point), point))
+            Kept::of(&row::run_point(scenario, &base, point))
         })
         .collect();
     let lines = bar(progress, kept.len() / line, "boundaries");

@@ -4,7 +4,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use serde::Serialize;
 
-use super::scenario::Point;
+use super::scenario::{MapScenario, Point};
 use crate::config::Config;
 use crate::metrics::Summary;
 use crate::sim::ClosedLoop;
@@ -71,6 +71,11 @@ pub struct Row {
     pub outcome: Outcome,
     /// Empty for a finished run; what went wrong otherwise.
     pub message: String,
+}
+
+/// Runs `point` on the scenario's model `base` with the point's values applied.
+pub fn run_point(scenario: &MapScenario, base: &Config, point: Point) -> Row {
+    run(&scenario.config_for(base, &point), point)
 }
 
 /// Runs one point over the path's duration, as the study runs a case, keeping

@@ -202,6 +202,7 @@ pub struct MapScenario {
 /// Every axis's values, outermost first.
 #[derive(Clone, Debug, PartialEq)]
 struct Axes {
+    controllers: Vec<ControllerKind>,
     params: Vec<Vec<f64>>,
     directions: Vec<[f64; 3]>,
     deviation_mm: Vec<f64>,
@@ -275,10 +276,7 @@ impl MapScenario {
     }
 
     pub fn controller_kinds(&self) -> Vec<ControllerKind> {
-        self.controllers
-            .iter()
-            .map(|c| c.parse().expect("validated"))
-            .collect()
+        self.axes().controllers.clone()
     }
 
     /// The model every point starts from: the defaults with `fixed` applied.
@@ -323,6 +321,11 @@ impl MapScenario {
 
     fn axes(&self) -> &Axes {
         self.axes.get_or_init(|| Axes {
+            controllers: self
+                .controllers
+                .iter()
+                .map(|c| c.parse().expect("validated"))
+                .collect(),
             params: self.params.values().map(Axis::values).collect(),
             directions: self.directions.iter().copied().map(unit).collect(),
             deviation_mm: self.deviation_mm.values(),
@@ -380,7 +383,7 @@ impl MapScenario {
         let deviation_mm = axes.deviation_mm[at[n - 2]];
         Point {
             index,
-            controller: self.controllers[at[0]].parse().expect("validated"),
+            controller: axes.controllers[at[0]],
             params,
             direction,
             deviation_mm,
