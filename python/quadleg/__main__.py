@@ -1,13 +1,16 @@
 """`python -m quadleg map SCENARIO [--scheduler ADDR] [--fmu F] [--out DIR] [--report]`:
 runs the map through the FMU, here or on a Dask scheduler, and writes DIR/map.csv
 (and DIR/map.parquet when pyarrow is installed) as `quadleg map` writes them. With
-`--report`, `quadleg map --table` then adds the boundaries, heatmaps and report."""
+`--report`, `quadleg map --table` then makes the whole map output in DIR (the
+table, the boundaries, heatmaps and report), replacing an earlier map there and
+nothing else."""
 
 import argparse
 import os
 import shutil
 import subprocess
 import sys
+import tempfile
 
 import quadleg
 
@@ -36,6 +39,9 @@ def main(argv=None):
         done = subprocess.run([quadleg_bin, "map", "--scenario", args.scenario, "--plan"], stdout=subprocess.DEVNULL)
         if done.returncode:
             parser.exit(2, "python -m quadleg: error: `quadleg map` refuses this scenario (above)\n")
+    in_the_way = quadleg.table.in_the_way(args.out, report=args.report)
+    if in_the_way:
+        parser.exit(2, f"python -m quadleg: error: {in_the_way}; nothing was run\n")
     client = None
     if args.scheduler:
         from distributed import Client
@@ -48,15 +54,23 @@ def main(argv=None):
     finally:
         if client is not None:
             client.close()
-    quadleg.write_table(df, args.out)
     bad = int((df["status"] != "ok").sum())
-    print(f"{len(df)} runs, {bad} not ok: {args.out}/map.csv", file=sys.stderr)
-    if args.report:
-        table = os.path.join(args.out, "map.csv")
+    if not args.report:
+        quadleg.write_table(df, args.out)
+        print(f"{len(df)} runs, {bad} not ok: {args.out}/map.csv", file=sys.stderr)
+        return
+    # The table goes to `quadleg map --table`, which takes it into the map's
+    # output with the rest, so the directory changes once, whole.
+    parent = os.path.dirname(os.path.abspath(args.out))
+    os.makedirs(parent, exist_ok=True)
+    with tempfile.TemporaryDirectory(prefix=".quadleg-table-", dir=parent) as staging:
+        quadleg.write_table(df, staging)
+        table = os.path.join(staging, "map.csv")
         done = subprocess.run([quadleg_bin, "map", "--scenario", args.scenario, "--table", table, "--out", args.out, "--quiet"])
-        if done.returncode:
-            parser.exit(done.returncode, "python -m quadleg: error: `quadleg map --table` failed\n")
-        print(f"report: {args.out}/report.md", file=sys.stderr)
+    if done.returncode:
+        parser.exit(done.returncode, "python -m quadleg: error: `quadleg map --table` failed\n")
+    print(f"{len(df)} runs, {bad} not ok: {args.out}/map.csv", file=sys.stderr)
+    print(f"report: {args.out}/report.md", file=sys.stderr)
 
 
 if __name__ == "__main__":

@@ -2,6 +2,7 @@
 (docs/map.md), and its files, written byte for byte as the Rust side writes them."""
 
 import csv
+import os
 import importlib.util
 import math
 from decimal import Decimal
@@ -89,18 +90,45 @@ def ryu(x):
     return "-" * sign + text
 
 
-def write(df, out):
-    """`out/map.csv`, and `out/map.parquet` when pyarrow is installed."""
+TABLE_FILES = ("map.csv", "map.parquet")
+
+
+def in_the_way(out, report=False):
+    """Why `out` cannot take this table, or None. A `quadleg map` output there
+    (its entries are links, docs/study.md "Output") is replaced only by `quadleg
+    map --table` (`report`); the table alone would overwrite part of it."""
     out = Path(out)
+    if out.exists() and not out.is_dir():
+        return f"{out}: is a file, not a directory"
+    if report:
+        return None
+    for name in TABLE_FILES:
+        if (out / name).is_symlink():
+            return f"{out}: holds a `quadleg map` output, which the table alone would break; use --report or another --out"
+    return None
+
+
+def write(df, out):
+    """`out/map.csv`, and `out/map.parquet` when pyarrow is installed. Each file
+    is written beside its name and renamed over it, so a reader (or a kill) sees
+    the old file or the new one, whole."""
+    out = Path(out)
+    why = in_the_way(out)
+    if why:
+        raise FileExistsError(why)
     out.mkdir(parents=True, exist_ok=True)
-    with open(out / "map.csv", "w", newline="", encoding="utf-8") as f:
+    part = out / f".map.csv.{os.getpid()}.partial"
+    with open(part, "w", newline="", encoding="utf-8") as f:
         w = csv.writer(f, lineterminator="\n")
         w.writerow(df.columns)
         text = [ryu if kind(c) is float else str for c in df.columns]
         w.writerows((t(x) for t, x in zip(text, r)) for r in zip(*(df[c].tolist() for c in df.columns)))
+    os.replace(part, out / "map.csv")
     if importlib.util.find_spec("pyarrow"):
-        df.to_parquet(out / "map.parquet", index=False)
-    else:  # an earlier map's Parquet would no longer be this table
+        part = out / f".map.parquet.{os.getpid()}.partial"
+        df.to_parquet(part, index=False)
+        os.replace(part, out / "map.parquet")
+    else:  # an earlier table's Parquet would no longer be this table
         (out / "map.parquet").unlink(missing_ok=True)
 
 

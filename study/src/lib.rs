@@ -2,9 +2,14 @@
 //! the claims, the report and the figures.
 
 pub use quadleg_core::{
-    AnyController, ClosedLoop, Command, Config, Controller, ControllerKind, Error, Sample, config,
+    AnyController, ClosedLoop, Command, Config, Controller, ControllerKind, Sample, config,
     control, metrics, path, port, sim,
 };
 
+pub mod error;
 pub mod map;
+pub mod numbers;
+pub mod output_dir;
 pub mod study;
+
+pub use error::Error;

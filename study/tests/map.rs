@@ -157,7 +157,7 @@ fn bad_grids_are_refused_naming_the_key() {
         ),
         (
             with("[0.0, 0.1]", "{ from = 0.0, to = 0.1, count = 0 }"),
-            "`mass_uncertainty`: count",
+            "`mass_uncertainty.count` = 0: an axis needs at least 1 point",
         ),
         (
             with("[0.0, 0.1]", "[0.0, nan]"),
@@ -190,7 +190,7 @@ fn bad_grids_are_refused_naming_the_key() {
         ),
         (
             format!("{base}\n[fixed]\ncontrol_period = 1e300"),
-            "`fixed`",
+            "`fixed.control_period`",
         ),
         (
             format!("{base}\n[fixed]\nio_delay = 0.5"),
@@ -208,7 +208,7 @@ fn bad_grids_are_refused_naming_the_key() {
         ),
         (
             with("[10.0]", "{ from = 0.0, to = 30.0, count = 1000000000000 }"),
-            "`deviation_mm`: count",
+            "`deviation_mm.count` = 1000000000000 is more than the limit",
         ),
         (
             with("[0.0, 0.1]", "[0.1, 0.0]"),

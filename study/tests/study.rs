@@ -280,24 +280,45 @@ fn a_missing_scenario_file_is_named() {
     assert!(!o.status.success());
     let e = String::from_utf8_lossy(&o.stderr);
     assert!(
-        e.contains("cannot read scenario /nonexistent/scenario.toml"),
+        e.contains("cannot read the scenario /nonexistent/scenario.toml"),
         "{e}"
     );
 }
 
+/// A user's file beside the study is kept; one in the way of the study's own
+/// entries makes the study refuse before any run, naming it.
 #[test]
-fn a_foreign_directory_is_never_replaced() {
+fn a_users_files_are_kept_or_the_study_refuses() {
     let dir = temp_dir("foreign");
     let keep = dir.join("precious.txt");
     fs::write(&keep, "mine").unwrap();
     let scenario = dir.join("small.toml");
     fs::write(&scenario, SMALL).unwrap();
     let o = study(&dir, &scenario);
-    assert!(!o.status.success());
-    assert!(String::from_utf8_lossy(&o.stderr).contains("does not hold a previous study"));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(fs::read_to_string(&keep).unwrap(), "mine");
-    assert!(!Path::new(&dir.join("summary.json")).exists());
+    assert!(dir.join("summary.json").is_file());
+
+    let other = temp_dir("foreign-report");
+    fs::write(other.join("report.md"), "my notes").unwrap();
+    let o = study(&other, &scenario);
+    assert!(!o.status.success());
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("already holds `report.md`") && e.contains("Nothing was run"),
+        "{e}"
+    );
+    assert_eq!(
+        fs::read_to_string(other.join("report.md")).unwrap(),
+        "my notes"
+    );
+    assert_eq!(
+        fs::read_dir(&other).unwrap().count(),
+        1,
+        "nothing was created"
+    );
     fs::remove_dir_all(&dir).unwrap();
+    fs::remove_dir_all(&other).unwrap();
 }
 
 #[test]
@@ -307,6 +328,9 @@ fn defaults_prints_a_scenario_that_parses_back() {
     let text = String::from_utf8(o.stdout).unwrap();
     let back = Scenario::from_toml(&text, "defaults").unwrap();
     assert_eq!(back, Scenario::paper());
+    // Only keys a scenario may set: the sweeps own the deviation and the mass.
+    assert!(!text.contains("initial_deviation"), "{text}");
+    assert!(!text.contains("mass_uncertainty"), "{text}");
     assert!(text.contains("omega_n = 100.0") && text.contains("boundary_layer = 0.05"));
 }
 
@@ -492,4 +516,36 @@ fn a_scenario_with_one_period_of_delay_runs() {
         .collect();
     assert_eq!(energies, want, "the CLI ran the delayed model");
     fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The sweeps set the deviation and the mass of every run: a scenario that sets
+/// them under `[model]` would be ignored, so it is refused, naming the key.
+#[test]
+fn keys_the_sweeps_own_are_refused() {
+    for (extra, key, instead) in [
+        (
+            "[model]\ninitial_deviation = [5.0, 0.0, 0.0]\n",
+            "model.initial_deviation",
+            "`nominal_deviation_mm` and `deviation_sweep_mm`",
+        ),
+        (
+            "[model.plant]\nmass_uncertainty = 0.3\n",
+            "model.plant.mass_uncertainty",
+            "`mass_sweep`",
+        ),
+    ] {
+        let text = format!("mass_sweep = [0.0]\n{extra}");
+        let e = Scenario::from_toml(&text, "s.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with(&format!(
+                "s.toml: `{key}` is set for each run by the study's sweeps"
+            )) && e.ends_with(&format!("set {instead} instead")),
+            "{e}"
+        );
+    }
+    // The plant's other key still takes effect.
+    let s = Scenario::from_toml("[model.plant]\nsubsteps = 20\n", "s.toml").unwrap();
+    assert_eq!(s.model.plant.substeps, 20);
 }

@@ -25,7 +25,8 @@ struct Cli {
 enum Command {
     /// Run the paper's study (docs/model.md §7) and write summary.json, CSVs, figures and report.md.
     Study {
-        /// Output directory; an earlier study there is replaced.
+        /// Output directory. An earlier study there is replaced, and nothing else:
+        /// a map or a user's files beside it are kept (docs/study.md, "Output").
         #[arg(long, default_value = "results")]
         out: PathBuf,
         /// Scenario TOML file; the default is the paper's (scenarios/paper.toml).
@@ -44,7 +45,8 @@ enum Command {
         /// Map scenario TOML file; the default is scenarios/map.toml.
         #[arg(long)]
         scenario: Option<PathBuf>,
-        /// Output directory.
+        /// Output directory. An earlier map there is replaced, and nothing else
+        /// (docs/study.md, "Output").
         #[arg(long, default_value = "results/map")]
         out: PathBuf,
         /// Hide the progress bars.
@@ -139,12 +141,11 @@ fn run(cli: Cli) -> Result<(), quadleg_study::Error> {
             if plan {
                 let mut stdout = std::io::stdout().lock();
                 for point in scenario.points() {
-                    let line = serde_json::to_string(&point)
-                        .map_err(|e| quadleg_study::Error::Config(e.to_string()))?;
+                    let line = serde_json::to_string(&point)?;
                     match writeln!(stdout, "{line}") {
                         // A reader that has seen enough (`| head`) is not an error.
                         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => return Ok(()),
-                        r => r.map_err(|e| quadleg_study::Error::Config(e.to_string()))?,
+                        r => r.map_err(quadleg_study::Error::io("write the plan to", "stdout"))?,
                     }
                 }
                 return Ok(());
@@ -166,9 +167,7 @@ fn run(cli: Cli) -> Result<(), quadleg_study::Error> {
             Ok(())
         }
         Command::Defaults => {
-            let text = toml::to_string_pretty(&Scenario::paper())
-                .map_err(|e| quadleg_study::Error::Config(e.to_string()))?;
-            print!("{text}");
+            print!("{}", Scenario::defaults_toml());
             Ok(())
         }
     }

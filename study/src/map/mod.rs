@@ -21,6 +21,7 @@ pub use row::{Outcome, Row, Status};
 pub use scenario::{MapScenario, Point};
 
 use crate::Error;
+use crate::output_dir::Output;
 
 /// Runs per batch: enough to keep both cores busy between writes.
 const BATCH: usize = 512;
@@ -37,11 +38,25 @@ pub struct Map {
 }
 
 impl Map {
+    /// The runs the boundaries' bisection added, beyond the grid and the nominal runs.
+    pub fn bisection_runs(&self) -> usize {
+        self.boundaries.iter().map(|b| b.runs).sum()
+    }
+
     /// The runs beyond the grid's: the nominal runs and the bisection's.
     pub fn extra_runs(&self) -> usize {
-        self.references + self.boundaries.iter().map(|b| b.runs).sum::<usize>()
+        self.references + self.bisection_runs()
     }
 }
+
+/// The map's top-level entries in its output directory.
+pub const ENTRIES: [&str; 5] = [
+    "map.csv",
+    "map.parquet",
+    "boundary.csv",
+    "report.md",
+    "figures",
+];
 
 fn bar(progress: bool, len: usize, prefix: &'static str) -> ProgressBar {
     let bar = if progress {
@@ -61,7 +76,7 @@ fn bar(progress: bool, len: usize, prefix: &'static str) -> ProgressBar {
 
 /// The rows of the points `range`, run in parallel, in index order.
 pub fn rows(scenario: &MapScenario, range: std::ops::Range<u64>) -> Result<Vec<Row>, Error> {
-    let base = scenario.base_config().map_err(Error::Config)?;
+    let base = scenario.base_config()?;
     Ok(range
         .into_par_iter()
         .map(|i| {
@@ -78,7 +93,7 @@ pub fn run(
     progress: bool,
     mut write: impl FnMut(&[Row]) -> Result<(), Error>,
 ) -> Result<Map, Error> {
-    let base = scenario.base_config().map_err(Error::Config)?;
+    let base = scenario.base_config()?;
     let len = scenario.len() as u64;
     let runs = bar(progress, len as usize, "map");
     runs.set_message("runs");
@@ -106,7 +121,7 @@ pub fn run(
 /// The map of a grid whose runs are already done, `kept` in index order: the
 /// nominal runs and every line's boundary.
 pub fn bound(scenario: &MapScenario, kept: Vec<Kept>, progress: bool) -> Result<Map, Error> {
-    let base = scenario.base_config().map_err(Error::Config)?;
+    let base = scenario.base_config()?;
     let line = scenario.line_len();
     // One nominal run per controller and plane: a plane's lines are contiguous.
     let per_plane = line * scenario.deviation_mm.values().len();
@@ -140,30 +155,42 @@ pub fn bound(scenario: &MapScenario, kept: Vec<Kept>, progress: bool) -> Result<
 }
 
 /// `quadleg map --table FILE`: the boundaries, figures and report of a table
-/// that was computed elsewhere (`python -m quadleg map` on a Dask cluster).
-/// The table must be this scenario's, row for row.
+/// that was computed elsewhere (`python -m quadleg map` on a Dask cluster),
+/// written into `out` with the table itself (and its `.parquet` twin, if there
+/// is one beside it). The table must be this scenario's, row for row.
 pub fn report_table(
     scenario: &MapScenario,
     table: &FsPath,
     out: &FsPath,
     progress: bool,
 ) -> Result<Map, Error> {
+    let output = Output::begin(out, "map", &ENTRIES)?;
     let kept = table::read_kept(scenario, table)?;
-    let io = |e: std::io::Error| Error::Config(format!("{}: {e}", out.display()));
-    std::fs::create_dir_all(out.join("figures")).map_err(io)?;
+    let dir = output.dir();
+    let copy = |from: &FsPath, name: &str| {
+        std::fs::copy(from, dir.join(name))
+            .map(|_| ())
+            .map_err(Error::io("copy the table", from))
+    };
+    copy(table, "map.csv")?;
+    let parquet = table.with_extension("parquet");
+    if parquet.is_file() {
+        copy(&parquet, "map.parquet")?;
+    }
     let map = bound(scenario, kept, progress)?;
-    report::write(&map, out)?;
+    report::write(&map, dir)?;
+    output.commit()?;
     Ok(map)
 }
 
-/// `quadleg map`: runs the map into `out` (replacing an earlier map there) and
-/// writes the table, the boundaries, the figures and the report.
+/// `quadleg map`: runs the map into `out` (replacing an earlier map there, and
+/// nothing else) and writes the table, the boundaries, the figures and the report.
 pub fn run_to(scenario: &MapScenario, out: &FsPath, progress: bool) -> Result<Map, Error> {
-    let io = |e: std::io::Error| Error::Config(format!("{}: {e}", out.display()));
-    std::fs::create_dir_all(out.join("figures")).map_err(io)?;
-    let mut table = table::TableWriter::create(out, scenario)?;
+    let output = Output::begin(out, "map", &ENTRIES)?;
+    let mut table = table::TableWriter::create(output.dir(), scenario)?;
     let map = run(scenario, progress, |rows| table.write(rows))?;
     table.finish()?;
-    report::write(&map, out)?;
+    report::write(&map, output.dir())?;
+    output.commit()?;
     Ok(map)
 }

@@ -137,9 +137,11 @@ fn median(mut v: Vec<f64>) -> f64 {
     }
 }
 
+/// A mass as a percentage with the digits that decide a verdict
+/// ([`crate::numbers::percent`]).
 fn pct(u: f64) -> String {
     if u.is_finite() {
-        format!("{:.1} %", 100.0 * u)
+        format!("{} %", crate::numbers::percent(u))
     } else {
         "—".into()
     }
@@ -238,7 +240,7 @@ fn report(map: &Map, planes: &[Plane]) -> Result<String, Error> {
     let mut r = String::new();
     let _ = writeln!(
         r,
-        "# Robustness map\n\n{} runs over the grid ({}), and {} more by the boundary bisection, in `map.csv` and `map.parquet`. \
+        "# Robustness map\n\n{} runs over the grid ({}), in `map.csv` and `map.parquet`; {} nominal runs for the boundaries' references and {} more by the boundary bisection. \
          A controller's boundary on a mass line is the smallest mass uncertainty at which its RMSE norm exceeds {} × that of its nominal run \
          (deviation {:?} mm, u = 0, the plane's parameters), or the run does not finish, bracketed to {} by bisection (`boundary.csv`).\n",
         s.len(),
@@ -247,7 +249,8 @@ fn report(map: &Map, planes: &[Plane]) -> Result<String, Error> {
             .map(usize::to_string)
             .collect::<Vec<_>>()
             .join(" × "),
-        map.extra_runs(),
+        map.references,
+        map.bisection_runs(),
         s.boundary.factor,
         s.boundary.nominal_deviation_mm,
         pct(s.boundary.resolution),
@@ -391,8 +394,8 @@ fn report(map: &Map, planes: &[Plane]) -> Result<String, Error> {
 
 /// Writes `boundary.csv`, the heatmaps and `report.md` into `out`.
 pub fn write(map: &Map, out: &FsPath) -> Result<(), Error> {
-    let io = |e: std::io::Error| Error::Config(format!("{}: {e}", out.display()));
-    std::fs::write(out.join("boundary.csv"), boundaries_csv(map)).map_err(io)?;
+    let path = out.join("boundary.csv");
+    std::fs::write(&path, boundaries_csv(map)).map_err(Error::io("write", &path))?;
     let planes = planes(map);
     let figures: Vec<Figure> = planes
         .iter()
@@ -401,9 +404,14 @@ pub fn write(map: &Map, out: &FsPath) -> Result<(), Error> {
         .flat_map(|(k, p)| [heatmap(map, p, k, false), heatmap(map, p, k, true)])
         .collect();
     let dir = out.join("figures");
+    std::fs::create_dir_all(&dir).map_err(Error::io("create", &dir))?;
     for f in &figures {
-        f.save(&dir).map_err(Error::Config)?;
+        f.save(&dir).map_err(|message| Error::Figure {
+            name: f.stem.clone(),
+            message,
+        })?;
     }
-    std::fs::write(out.join("report.md"), report(map, &planes)?).map_err(io)?;
+    let path = out.join("report.md");
+    std::fs::write(&path, report(map, &planes)?).map_err(Error::io("write", &path))?;
     Ok(())
 }

@@ -47,8 +47,16 @@ pub const RESERVED: [&str; 9] = [
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum Axis {
-    Range { from: f64, to: f64, count: usize },
-    Values { values: Vec<f64> },
+    /// `count` is signed so that a negative count is refused by its key path
+    /// ([`Axis::check`]), not by serde's type name.
+    Range {
+        from: f64,
+        to: f64,
+        count: i64,
+    },
+    Values {
+        values: Vec<f64>,
+    },
     List(Vec<f64>),
 }
 
@@ -77,7 +85,7 @@ impl<'de> Deserialize<'de> for Axis {
                     match key.as_str() {
                         "from" => from = Some(map.next_value()?),
                         "to" => to = Some(map.next_value()?),
-                        "count" => count = Some(map.next_value()?),
+                        "count" => count = Some(map.next_value::<Count>()?.0),
                         "values" => values = Some(map.next_value()?),
                         other => return Err(A::Error::unknown_field(other, FIELDS)),
                     }
@@ -97,13 +105,35 @@ impl<'de> Deserialize<'de> for Axis {
     }
 }
 
+/// A range's number of points, as a scenario writes it: a whole number.
+struct Count(i64);
+
+impl<'de> Deserialize<'de> for Count {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl serde::de::Visitor<'_> for Visitor {
+            type Value = Count;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a whole number of points")
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Count, E> {
+                Ok(Count(v))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Count, E> {
+                Ok(Count(i64::try_from(v).unwrap_or(i64::MAX)))
+            }
+        }
+        d.deserialize_i64(Visitor)
+    }
+}
+
 impl Axis {
     /// The axis's values. A range's i-th value is `from + (to − from)·i/(count − 1)`,
     /// in that order of operations, which the Python package repeats exactly.
     pub fn values(&self) -> Vec<f64> {
         match self {
             Self::Range { from, count: 1, .. } => vec![*from],
-            Self::Range { from, to, count } => (0..*count)
+            Self::Range { from, to, count } => (0..(*count).max(0))
                 .map(|i| from + (to - from) * i as f64 / (count - 1) as f64)
                 .collect(),
             Self::Values { values } | Self::List(values) => values.clone(),
@@ -112,17 +142,19 @@ impl Axis {
 
     fn check(&self, key: &str) -> Result<(), String> {
         if let Self::Range { from, to, count } = self {
-            if *count == 0 {
-                return Err(format!("`{key}`: count must be at least 1"));
-            }
-            if *count > MAX_POINTS {
+            if *count < 1 {
                 return Err(format!(
-                    "`{key}`: count = {count} is more than the limit of {MAX_POINTS} points"
+                    "`{key}.count` = {count}: an axis needs at least 1 point"
+                ));
+            }
+            if *count > MAX_POINTS as i64 {
+                return Err(format!(
+                    "`{key}.count` = {count} is more than the limit of {MAX_POINTS} points"
                 ));
             }
             for (name, x) in [("from", from), ("to", to)] {
                 if !x.is_finite() {
-                    return Err(format!("`{key}`: {name} = {x} is not a finite number"));
+                    return Err(format!("`{key}.{name}` = {x} is not a finite number"));
                 }
             }
         }
@@ -237,6 +269,17 @@ fn as_map<S: serde::Serializer>(params: &[(String, f64)], s: S) -> Result<S::Ok,
     s.collect_map(params.iter().map(|(k, v)| (k, v)))
 }
 
+/// Applies one `[fixed]` key to `config`; the message names the key.
+fn set_fixed(config: &mut Config, name: &str, value: &Fixed) -> Result<(), String> {
+    match *value {
+        Fixed::One(x) => params::set_by_fmi_name(config, name, x),
+        Fixed::Three(v) if !name.ends_with(']') => (0..3)
+            .try_for_each(|i| params::set_by_fmi_name(config, &format!("{name}[{}]", i + 1), v[i])),
+        Fixed::Three(_) => Err("an element takes one number".into()),
+    }
+    .map_err(|e| format!("`fixed.{name}`: {e}"))
+}
+
 /// `|d|`, with the sum of squares in a fixed order that the Python copy repeats.
 fn norm(d: [f64; 3]) -> f64 {
     ((d[0] * d[0] + d[1] * d[1]) + d[2] * d[2]).sqrt()
@@ -280,17 +323,10 @@ impl MapScenario {
     }
 
     /// The model every point starts from: the defaults with `fixed` applied.
-    pub fn base_config(&self) -> Result<Config, String> {
+    pub fn base_config(&self) -> Result<Config, quadleg_core::Error> {
         let mut config = Config::default();
         for (name, value) in &self.fixed {
-            match *value {
-                Fixed::One(x) => params::set_by_fmi_name(&mut config, name, x),
-                Fixed::Three(v) if !name.ends_with(']') => (0..3).try_for_each(|i| {
-                    params::set_by_fmi_name(&mut config, &format!("{name}[{}]", i + 1), v[i])
-                }),
-                Fixed::Three(_) => Err(format!("`fixed.{name}`: an element takes one number")),
-            }
-            .map_err(|e| format!("`fixed.{name}`: {e}"))?;
+            set_fixed(&mut config, name, value).map_err(quadleg_core::Error::Config)?;
         }
         Ok(config)
     }
@@ -474,8 +510,17 @@ impl MapScenario {
                 keys.join(" × ")
             ));
         }
-        let base = self.base_config()?;
-        base.validate().map_err(|e| format!("`fixed`: {e}"))?;
+        // Each key alone first, so that a bad value is named by its own key.
+        for (name, value) in &self.fixed {
+            let mut config = Config::default();
+            set_fixed(&mut config, name, value)?;
+            config
+                .validate()
+                .map_err(|e| format!("`fixed.{name}`: {e}"))?;
+        }
+        let base = self.base_config().map_err(|e| e.to_string())?;
+        base.validate()
+            .map_err(|e| format!("`fixed` (the keys together): {e}"))?;
         for (name, axis) in &self.params {
             let key = format!("params.{name}");
             for x in axis.values() {
@@ -497,8 +542,9 @@ impl MapScenario {
         )?;
         if !(self.boundary.resolution.is_finite() && self.boundary.resolution >= MIN_RESOLUTION) {
             return Err(format!(
-                "`boundary.resolution` = {}: must be a finite number of at least {MIN_RESOLUTION}",
-                self.boundary.resolution
+                "`boundary.resolution` = {}: must be a finite number of at least {}",
+                crate::numbers::plain(self.boundary.resolution),
+                crate::numbers::plain(MIN_RESOLUTION)
             ));
         }
         Ok(())

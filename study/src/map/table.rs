@@ -172,8 +172,15 @@ pub fn markdown(scenario: &MapScenario) -> String {
     s
 }
 
-fn io(path: &FsPath, e: impl std::fmt::Display) -> Error {
-    Error::Config(format!("cannot write {}: {e}", path.display()))
+fn io(path: &FsPath, e: impl Into<std::io::Error>) -> Error {
+    Error::io("write", path)(e.into())
+}
+
+fn pq(path: &FsPath, source: parquet::errors::ParquetError) -> Error {
+    Error::Parquet {
+        path: path.to_path_buf(),
+        source,
+    }
 }
 
 /// Writes rows to `map.csv` and `map.parquet` (one row group per batch).
@@ -200,7 +207,7 @@ impl TableWriter {
             schema(&columns),
             Arc::new(WriterProperties::builder().build()),
         )
-        .map_err(|e| io(&parquet_path, e))?;
+        .map_err(|e| pq(&parquet_path, e))?;
         Ok(Self {
             columns,
             csv,
@@ -229,7 +236,7 @@ impl TableWriter {
                 .map_err(|e| io(&self.csv_path, e))?;
         }
         self.write_parquet(rows)
-            .map_err(|e| io(&self.parquet_path, e))
+            .map_err(|e| pq(&self.parquet_path, e))
     }
 
     fn write_parquet(&mut self, rows: &[Row]) -> parquet::errors::Result<()> {
@@ -283,7 +290,7 @@ impl TableWriter {
         self.csv.flush().map_err(|e| io(&self.csv_path, e))?;
         self.parquet
             .close()
-            .map_err(|e| io(&self.parquet_path, e))?;
+            .map_err(|e| pq(&self.parquet_path, e))?;
         Ok(())
     }
 }
@@ -292,14 +299,32 @@ impl TableWriter {
 /// that every row is this scenario's point: the same index, controller,
 /// parameters, deviation and mass, to the bit.
 pub fn read_kept(scenario: &MapScenario, path: &FsPath) -> Result<Vec<Kept>, Error> {
-    let bad = |what: String| Error::Config(format!("{}: {what}", path.display()));
+    let bad = |message: String| Error::Table {
+        path: path.to_path_buf(),
+        message,
+    };
     let mut reader = csv::Reader::from_path(path).map_err(|e| bad(e.to_string()))?;
     let columns = columns(scenario);
     let header = reader.headers().map_err(|e| bad(e.to_string()))?.clone();
-    if !header.iter().eq(columns.iter().map(|c| c.name.as_str())) {
-        return Err(bad(
-            "its columns are not this scenario's (docs/map.md)".into()
-        ));
+    let wanted: Vec<&str> = columns.iter().map(|c| c.name.as_str()).collect();
+    if !header.iter().eq(wanted.iter().copied()) {
+        let at = header
+            .iter()
+            .zip(&wanted)
+            .position(|(a, b)| a != *b)
+            .unwrap_or(header.len().min(wanted.len()));
+        let reason = match (header.get(at), wanted.get(at)) {
+            (Some(theirs), Some(mine)) => {
+                format!("is `{theirs}`, where this scenario's table has `{mine}`")
+            }
+            (None, Some(mine)) => format!("is missing: this scenario's table has `{mine}` there"),
+            (Some(theirs), None) => format!("is `{theirs}`, beyond this scenario's last column"),
+            (None, None) => unreachable!("the headers differ"),
+        };
+        return Err(bad(format!(
+            "column {} {reason}; the table is not this scenario's (docs/map.md lists the columns)",
+            at + 1
+        )));
     }
     let len = scenario.len();
     let mut kept = Vec::with_capacity(len);

@@ -1,7 +1,8 @@
 //! Writes a study to disk: `summary.json`, per-run CSV series, figures and `report.md`.
 //!
-//! Everything is written into a staging directory beside the target and moved into
-//! place only when all of it succeeded, so a failure leaves no partial output.
+//! Everything is written into a staging generation and made current only when all
+//! of it succeeded ([`crate::output_dir`]), so a failure or a kill leaves the
+//! previous study, whole, and nothing beside the study's own entries is touched.
 
 use std::fmt::Write as _;
 use std::fs;
@@ -16,72 +17,41 @@ use super::figures;
 use super::results::{Run, RunRecord};
 use super::runner::Study;
 use crate::Error;
+use crate::output_dir::Output;
 
-fn io(what: &FsPath) -> impl Fn(std::io::Error) -> Error + '_ {
-    move |e| Error::Config(format!("cannot write {}: {e}", what.display()))
-}
+/// The study's top-level entries in its output directory.
+pub const ENTRIES: [&str; 4] = ["summary.json", "report.md", "runs", "figures"];
 
-/// Writes the study to `out`, replacing an earlier study there.
-///
-/// Refuses to replace a non-empty directory that is not a study's output.
+/// Writes the study to `out`, replacing an earlier study there and nothing else.
 pub fn write(study: &Study, out: &FsPath) -> Result<(), Error> {
     let staging = Staging::create(out)?;
     study.runs.par_iter().try_for_each(|run| staging.run(run))?;
     staging.finish(study)
 }
 
-/// A study's output being written: files go into a hidden directory beside `out`,
-/// which replaces `out` only once every file is written. Dropped unfinished, it
-/// removes itself, so a failure leaves no partial output.
+/// A study's output being written: files go into a staging generation
+/// ([`crate::output_dir`]), which becomes the output only once every file is
+/// written. Dropped unfinished, it removes itself and the previous study stays.
 ///
 /// Runs can be written as they finish ([`Staging::run`], from any thread), so the
 /// study command writes its CSVs while other runs are still computing.
 pub struct Staging {
-    dir: PathBuf,
-    out: PathBuf,
-    parent: PathBuf,
-    name: String,
+    output: Output,
     /// With `--mcap`: the runs' `io_delay`, and each run is also written as
     /// `runs/<run>.mcap`.
     mcap: Option<u32>,
 }
 
 impl Staging {
-    /// Checks `out` and creates the staging directory beside it.
+    /// Checks `out` (refusing, before any run, what the study did not write) and
+    /// creates the staging generation in it.
     pub fn create(out: &FsPath) -> Result<Self, Error> {
-        if out.is_dir()
-            && fs::read_dir(out).map_err(io(out))?.next().is_some()
-            && !out.join("summary.json").is_file()
-        {
-            return Err(Error::Config(format!(
-                "{} exists and does not hold a previous study (no summary.json); choose another --out",
-                out.display()
-            )));
+        let output = Output::begin(out, "study", &ENTRIES)?;
+        for d in ["runs", "figures"] {
+            let d = output.dir().join(d);
+            fs::create_dir_all(&d).map_err(Error::io("create", &d))?;
         }
-        let parent = out
-            .parent()
-            .filter(|p| !p.as_os_str().is_empty())
-            .unwrap_or(FsPath::new("."))
-            .to_path_buf();
-        fs::create_dir_all(&parent).map_err(io(&parent))?;
-        let name = out
-            .file_name()
-            .map_or("results".into(), |n| n.to_string_lossy().into_owned());
-        let staging = Self {
-            dir: parent.join(format!(".{name}.partial-{}", std::process::id())),
-            out: out.to_path_buf(),
-            parent,
-            name,
-            mcap: None,
-        };
-        for d in [
-            staging.dir.clone(),
-            staging.dir.join("runs"),
-            staging.dir.join("figures"),
-        ] {
-            fs::create_dir_all(&d).map_err(io(&d))?;
-        }
-        Ok(staging)
+        Ok(Self { output, mcap: None })
     }
 
     /// Also writes each run as a ROS 2 bag, `runs/<run>.mcap` beside its CSV;
@@ -93,52 +63,38 @@ impl Staging {
 
     /// Writes one run's CSV series (and its MCAP file, if asked).
     pub fn run(&self, run: &Run) -> Result<(), Error> {
-        write_csv(run, &self.dir.join(&run.record.csv))?;
+        let dir = self.output.dir();
+        write_csv(run, &dir.join(&run.record.csv))?;
         match self.mcap {
             Some(io_delay) => super::recording::write_mcap(
                 run,
                 io_delay,
-                &self.dir.join(super::recording::mcap_path(&run.record.csv)),
+                &dir.join(super::recording::mcap_path(&run.record.csv)),
             ),
             None => Ok(()),
         }
     }
 
-    /// Writes the figures, `summary.json` and `report.md`, then moves the whole
-    /// output into place.
+    /// Writes the figures, `summary.json` and `report.md`, then makes the whole
+    /// output current.
     pub fn finish(self, study: &Study) -> Result<(), Error> {
-        let fig_dir = self.dir.join("figures");
+        let dir = self.output.dir();
+        let fig_dir = dir.join("figures");
         // Each figure's SVG and PNG, and the summary with the report, are tasks of
         // their own: two cores draw in about half the time.
         let (figures, texts) = rayon::join(
             || {
                 figures::all(study).par_iter().try_for_each(|figure| {
-                    figure
-                        .save(&fig_dir)
-                        .map_err(|e| Error::Config(format!("cannot draw a figure: {e}")))
+                    figure.save(&fig_dir).map_err(|message| Error::Figure {
+                        name: figure.stem.to_string(),
+                        message,
+                    })
                 })
             },
-            || write_texts(study, &self.dir),
+            || write_texts(study, dir),
         );
         figures.and(texts)?;
-        let old = self
-            .parent
-            .join(format!(".{}.old-{}", self.name, std::process::id()));
-        if self.out.exists() {
-            fs::rename(&self.out, &old).map_err(io(&self.out))?;
-        }
-        fs::rename(&self.dir, &self.out).map_err(io(&self.out))?;
-        if old.exists() {
-            fs::remove_dir_all(&old).map_err(io(&old))?;
-        }
-        Ok(())
-    }
-}
-
-impl Drop for Staging {
-    fn drop(&mut self) {
-        // After `finish` the directory has moved to `out` and this finds nothing.
-        let _ = fs::remove_dir_all(&self.dir);
+        self.output.commit()
     }
 }
 
@@ -156,11 +112,11 @@ fn write_texts(study: &Study, dir: &FsPath) -> Result<(), Error> {
         },
         "scenario": study.scenario,
     });
-    let text = serde_json::to_string_pretty(&summary).map_err(|e| Error::Config(e.to_string()))?;
+    let text = serde_json::to_string_pretty(&summary)?;
     let path = dir.join("summary.json");
-    fs::write(&path, text + "\n").map_err(io(&path))?;
+    fs::write(&path, text + "\n").map_err(Error::io("write", &path))?;
     let path = dir.join("report.md");
-    fs::write(&path, report(study)).map_err(io(&path))
+    fs::write(&path, report(study)).map_err(Error::io("write", &path))
 }
 
 /// The CSV header: one column per scalar, in the order of [`write_csv`].
@@ -170,7 +126,8 @@ tau1,tau2,tau3,kp_x,kp_y,kp_z,kd_x,kd_y,kd_z";
 /// One run's series. Numbers are written by `ryu` (shortest round-trip digits,
 /// no allocation): `std`'s formatting was a third of the study command's time.
 fn write_csv(run: &Run, path: &FsPath) -> Result<(), Error> {
-    let file = fs::File::create(path).map_err(io(path))?;
+    let io = |e| Error::io("write", path)(e);
+    let file = fs::File::create(path).map_err(io)?;
     let mut w = BufWriter::with_capacity(1 << 16, file);
     let last = run.samples.len().saturating_sub(1);
     let mut digits = ryu::Buffer::new();
@@ -179,7 +136,7 @@ fn write_csv(run: &Run, path: &FsPath) -> Result<(), Error> {
         line.push(b',');
         line.extend_from_slice(digits.format(x).as_bytes());
     };
-    writeln!(w, "{CSV_HEADER}").map_err(io(path))?;
+    writeln!(w, "{CSV_HEADER}").map_err(io)?;
     for (i, s) in run.samples.iter().enumerate() {
         line.clear();
         put(&mut line, s.t);
@@ -200,9 +157,9 @@ fn write_csv(run: &Run, path: &FsPath) -> Result<(), Error> {
         }
         line.push(b'\n');
         // The line starts with the separator `put` wrote before t.
-        w.write_all(&line[1..]).map_err(io(path))?;
+        w.write_all(&line[1..]).map_err(io)?;
     }
-    w.flush().map_err(io(path))
+    w.flush().map_err(io)
 }
 
 fn mm3(v: &[f64; 3]) -> String {

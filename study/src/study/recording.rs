@@ -65,8 +65,10 @@ fn nanos(t: f64) -> u64 {
 
 /// Writes `run` as a ROS 2 bag at `path`, with the URDF on `/robot_description`.
 pub fn write_mcap(run: &Run, io_delay: u32, path: &Path) -> Result<(), Error> {
-    let fail =
-        |e: &dyn std::fmt::Display| Error::Config(format!("cannot write {}: {e}", path.display()));
+    let fail = |e: &dyn std::fmt::Display| Error::Recording {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    };
     let file = fs::File::create(path).map_err(|e| fail(&e))?;
     let options = Options {
         library: concat!("quadleg ", env!("CARGO_PKG_VERSION")),

@@ -44,7 +44,7 @@ pub fn run_case(
     kind: ControllerKind,
     case: &Case,
     record: bool,
-) -> Result<Run, Error> {
+) -> Result<Run, quadleg_core::Error> {
     let config = scenario.config_for(case);
     let mut sim = ClosedLoop::new(&config, kind)?;
     let ticks = config.ticks();
@@ -112,11 +112,12 @@ pub fn run_study_with(
     let mut all: Vec<Run> = jobs
         .par_iter()
         .map(|&(scenario, case, kind, own)| {
-            let run = run_case(scenario, kind, &case, own).map_err(|e| {
-                Error::Config(format!(
-                    "{kind} run with deviation {:?} mm, mass uncertainty {} and io_delay {}: {e}",
+            let run = run_case(scenario, kind, &case, own).map_err(|source| Error::Run {
+                run: format!(
+                    "{kind} run with deviation {:?} mm, mass uncertainty {} and io_delay {}",
                     case.deviation_mm, case.mass_uncertainty, scenario.model.io_delay
-                ))
+                ),
+                source,
             });
             bar.inc(1);
             let run = run?;

@@ -9,6 +9,16 @@ use crate::Error;
 use crate::config::Config;
 use crate::control::ControllerKind;
 
+/// Model keys that the sweeps set for every run, with the scenario keys that set
+/// them: a value under `[model]` would be ignored, so it is refused.
+pub const SWEPT: [(&str, &str); 2] = [
+    (
+        "model.initial_deviation",
+        "`nominal_deviation_mm` and `deviation_sweep_mm`",
+    ),
+    ("model.plant.mass_uncertainty", "`mass_sweep`"),
+];
+
 /// The default scenario file, shipped in the repository and compiled in.
 pub const PAPER_SCENARIO: &str = include_str!("../../../scenarios/paper.toml");
 
@@ -27,7 +37,8 @@ pub struct Scenario {
     /// The mass-uncertainty sweep, as fractions, run at the nominal deviation.
     pub mass_sweep: Vec<f64>,
     /// Overrides of any model parameter; omitted fields keep the model's defaults.
-    /// `initial_deviation` and `plant.mass_uncertainty` are set by the sweeps.
+    /// `initial_deviation` and `plant.mass_uncertainty` are the sweeps' ([`SWEPT`]):
+    /// a scenario that sets them is refused.
     pub model: Config,
 }
 
@@ -55,7 +66,32 @@ impl Scenario {
 
     /// Parses and validates a scenario; `origin` names it in errors.
     pub fn from_toml(text: &str, origin: &str) -> Result<Self, Error> {
+        if let Ok(table) = text.parse::<toml::Table>() {
+            for (key, owner) in SWEPT {
+                if lookup(&table, key).is_some() {
+                    return Err(Error::Scenario {
+                        origin: origin.into(),
+                        message: format!(
+                            "`{key}` is set for each run by the study's sweeps, so a value here would be ignored; set {owner} instead"
+                        ),
+                    });
+                }
+            }
+        }
         parse_checked(text, origin, Self::validate)
+    }
+
+    /// The paper's scenario as TOML, with every key a scenario may set (`quadleg
+    /// defaults`): the sweeps' own model keys ([`SWEPT`]) are left out.
+    pub fn defaults_toml() -> String {
+        let mut table = toml::Table::try_from(Self::paper()).expect("a scenario is a table");
+        for (key, _) in SWEPT {
+            let (parent, leaf) = key.rsplit_once('.').expect("a dotted key");
+            if let Some(toml::Value::Table(t)) = lookup_mut(&mut table, parent) {
+                t.remove(leaf);
+            }
+        }
+        toml::to_string_pretty(&table).expect("a table prints")
     }
 
     pub fn from_file(path: &FsPath) -> Result<Self, Error> {
@@ -63,7 +99,7 @@ impl Scenario {
     }
 
     /// The controllers, parsed; an unknown name is an error that lists the valid ones.
-    pub fn controller_kinds(&self) -> Result<Vec<ControllerKind>, Error> {
+    pub fn controller_kinds(&self) -> Result<Vec<ControllerKind>, quadleg_core::Error> {
         self.controllers.iter().map(|name| name.parse()).collect()
     }
 
@@ -100,7 +136,8 @@ impl Scenario {
         config
     }
 
-    fn validate(&self) -> Result<(), Error> {
+    fn validate(&self) -> Result<(), quadleg_core::Error> {
+        use quadleg_core::Error;
         if self.controllers.is_empty() {
             return Err(Error::Config(
                 "`controllers` must name at least one controller".into(),
@@ -145,22 +182,88 @@ pub struct Case {
 }
 
 /// A scenario file's text as `T`, checked by `validate`; `origin` names the file
-/// in every error. The study's and the map's scenarios are both read this way.
+/// in every error, and a key that does not fit is named by its full path
+/// (`mass_uncertainty.count`). The study's and the map's scenarios are both read
+/// this way.
 pub fn parse_checked<T: serde::de::DeserializeOwned, E: std::fmt::Display>(
     text: &str,
     origin: &str,
     validate: impl FnOnce(&T) -> Result<(), E>,
 ) -> Result<T, Error> {
-    let scenario: T = toml::from_str(text)
-        .map_err(|e| Error::Config(format!("{origin}: {}", e.to_string().trim_end())))?;
-    validate(&scenario).map_err(|e| Error::Config(format!("{origin}: {e}")))?;
+    let refused = |message: String| Error::Scenario {
+        origin: origin.into(),
+        message,
+    };
+    let de = toml::Deserializer::parse(text)
+        .map_err(|e| refused(plain_words(e.to_string().trim_end())))?;
+    let scenario: T = serde_path_to_error::deserialize(de).map_err(|e| {
+        let inner = plain_words(e.inner().to_string().trim_end());
+        match e.path().to_string().as_str() {
+            "." | "" => refused(inner),
+            path => refused(format!("`{path}`: {inner}")),
+        }
+    })?;
+    validate(&scenario).map_err(|e| refused(e.to_string()))?;
     Ok(scenario)
+}
+
+/// A serde message in a user's words: the Rust type names it ends with
+/// ("expected usize") become what a scenario file holds.
+pub fn plain_words(message: &str) -> String {
+    const WORDS: [(&str, &str); 14] = [
+        ("expected usize", "expected a whole number of at least 0"),
+        ("expected u64", "expected a whole number of at least 0"),
+        ("expected u32", "expected a whole number of at least 0"),
+        ("expected i64", "expected a whole number"),
+        ("expected i32", "expected a whole number"),
+        ("expected f64", "expected a number"),
+        ("expected a sequence", "expected a list"),
+        ("expected a map", "expected a table"),
+        ("expected a string", "expected a quoted text"),
+        ("expected a boolean", "expected true or false"),
+        ("floating point `", "number `"),
+        ("integer `", "number `"),
+        ("invalid type: sequence", "invalid type: a list"),
+        ("invalid type: map", "invalid type: a table"),
+    ];
+    let mut text = message.to_owned();
+    for (rust, plain) in WORDS {
+        text = text.replace(rust, plain);
+    }
+    // `[f64; 3]` and structs: "expected an array of length 3", "struct X".
+    text = text.replace(
+        "expected an array of length 3",
+        "expected a list of 3 numbers",
+    );
+    if let Some(i) = text.find("expected struct ") {
+        text.truncate(i);
+        text.push_str("expected a table");
+    }
+    text
 }
 
 /// A scenario file's text.
 pub fn read(path: &FsPath) -> Result<String, Error> {
-    std::fs::read_to_string(path)
-        .map_err(|e| Error::Config(format!("cannot read scenario {}: {e}", path.display())))
+    std::fs::read_to_string(path).map_err(Error::io("read the scenario", path))
+}
+
+/// The value at a dotted key path of a TOML table.
+fn lookup<'a>(table: &'a toml::Table, key: &str) -> Option<&'a toml::Value> {
+    let mut parts = key.split('.');
+    let mut value = table.get(parts.next()?)?;
+    for part in parts {
+        value = value.as_table()?.get(part)?;
+    }
+    Some(value)
+}
+
+fn lookup_mut<'a>(table: &'a mut toml::Table, key: &str) -> Option<&'a mut toml::Value> {
+    let mut parts = key.split('.');
+    let mut value = table.get_mut(parts.next()?)?;
+    for part in parts {
+        value = value.as_table_mut()?.get_mut(part)?;
+    }
+    Some(value)
 }
 
 fn mm(v: [f64; 3]) -> Vec3 {
