@@ -8,6 +8,14 @@ pub enum Error {
     /// A configuration that cannot be run.
     #[error("{0}")]
     Config(String),
+    /// A parameter outside its range: `name` is its key in the model's table
+    /// (`control_period`, `smc.lambda`), so a scenario reader can give the full path.
+    #[error("invalid parameter `{name}` = {value}: {reason}")]
+    Parameter {
+        name: String,
+        value: String,
+        reason: String,
+    },
     /// A controller could not compute a torque.
     #[error("{controller} controller failed at t = {t} s: {reason}")]
     Control {

@@ -18,6 +18,7 @@ use crate::faults::Faults;
 use crate::leg::{ControlledLeg, TraceRow, Vrs};
 use crate::runner::MAX_LEGS;
 use crate::stats::Stats;
+use crate::status::{self, StatusLine};
 use crate::{Cli, Wake};
 
 /// One value per leg, indexed as the runner's legs are.
@@ -85,6 +86,10 @@ pub struct ControlLoop<'l, 'a> {
     done: Vec<bool>,
     /// This period's doSteps, all legs: recorded with the tick it belongs to.
     compute_ns: u64,
+    /// The line a terminal shows, if it is wanted.
+    status: Option<StatusLine>,
+    /// The plants' miss counts at their first state, summed over the legs.
+    first_misses: Option<u64>,
 }
 
 impl<'l, 'a> ControlLoop<'l, 'a> {
@@ -116,6 +121,8 @@ impl<'l, 'a> ControlLoop<'l, 'a> {
             last_fresh: vec![monotonic_ns(); n],
             done: vec![false; n],
             compute_ns: 0,
+            status: status::wanted(cli.quiet).then(|| StatusLine::new(monotonic_ns())),
+            first_misses: None,
         }
     }
 
@@ -128,9 +135,33 @@ impl<'l, 'a> ControlLoop<'l, 'a> {
             self.write(&states, &commands)?;
             self.publish(&states);
             self.advance(&states);
+            self.show(&states);
             self.check_plants()?;
         }
+        if let Some(line) = &mut self.status {
+            line.finish();
+        }
         Ok(())
+    }
+
+    /// The status line, when a second has passed since it was last drawn.
+    fn show(&mut self, states: &PerLeg<JointState>) {
+        let Some(first) = states.iter().flatten().next() else {
+            return;
+        };
+        let misses: u64 = states.iter().flatten().map(|s| s.misses).sum();
+        let since = misses.saturating_sub(*self.first_misses.get_or_insert(misses));
+        let (ticks, worst) = (self.stats.ticks, self.stats.wake.max_us());
+        let plant = states
+            .iter()
+            .flatten()
+            .map(|s| s.status)
+            .fold(0, |a, b| a | b);
+        if let Some(line) = &mut self.status {
+            line.update(monotonic_ns(), || {
+                status::line(first.t, ticks, since, worst, status::plant_state(plant))
+            });
+        }
     }
 
     /// Sleeps until the period that starts at `next_start` (less the spin), or

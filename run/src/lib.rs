@@ -12,6 +12,7 @@ pub mod leg;
 pub mod runner;
 pub mod start;
 pub mod stats;
+pub mod status;
 
 use std::path::PathBuf;
 
@@ -67,6 +68,10 @@ pub struct Cli {
     /// Stop with an error when a leg's plant sends no state for this long, s.
     #[arg(long, default_value_t = 0.1)]
     pub plant_timeout: f64,
+    /// No status line: by default a terminal shows one, redrawn each second
+    /// (periods, misses, the worst wake-up, the plant's state).
+    #[arg(long)]
+    pub quiet: bool,
     /// Fault injection for the runner's tests (none in the shipped binary).
     #[command(flatten)]
     pub faults: faults::Faults,

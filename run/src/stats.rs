@@ -26,7 +26,7 @@ impl Timing {
         }
     }
 
-    fn max_us(&self) -> f64 {
+    pub fn max_us(&self) -> f64 {
         if self.0.is_empty() {
             0.0
         } else {

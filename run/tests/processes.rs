@@ -729,3 +729,50 @@ fn a_second_controller_and_legs_on_two_clocks_are_refused() {
     );
     let _ = std::fs::remove_dir_all(tmp);
 }
+
+/// On a terminal the runner redraws a status line each second; `--quiet`, or
+/// output that is not a terminal, has none. `script` (util-linux) gives the run a
+/// terminal, as a user's shell does.
+#[test]
+fn a_terminal_shows_a_status_line_each_second_unless_quiet() {
+    let _cores = shared_cores();
+    let leg = unique_leg("status");
+    let _plant = plant(&[&leg], &[]);
+    let on_terminal = |extra: &str| {
+        let line = format!("{RUN} --leg {leg} --plant-timeout 2 --duration 2.6 {extra}");
+        let o = Command::new("script")
+            .args(["-qefc", &line, "/dev/null"])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stdout));
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    };
+    let shown = on_terminal("");
+    let lines: Vec<&str> = shown
+        .split("\r\x1b[2K")
+        .skip(1)
+        .filter(|l| l.starts_with("quadleg-run: t = "))
+        .collect();
+    assert!(
+        lines.len() >= 2,
+        "two seconds, two lines at least:\n{shown}"
+    );
+    assert!(
+        lines[0].contains(" periods, ")
+            && lines[0].contains(" missed, worst wake-up ")
+            && lines[0].contains(" µs, plant "),
+        "{}",
+        lines[0]
+    );
+    // The summary follows on a line of its own.
+    assert!(shown.contains("\nquadleg-run: ") || shown.contains("\r\nquadleg-run: "));
+    let quiet = on_terminal("--quiet");
+    assert!(!quiet.contains("\x1b[2K"), "{quiet}");
+    assert!(
+        quiet.contains(" ticks, 1 leg, "),
+        "the summary stays: {quiet}"
+    );
+    let o = runner(&[&leg], &["--duration", "1.2"]).output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("\x1b[2K"), "{}", stderr(&o));
+}

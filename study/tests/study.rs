@@ -210,7 +210,7 @@ fn bad_scenarios_fail_with_a_clear_error_and_no_output() {
             .replace("[model.path]\nduration = 1.0\n", ""),
     );
     assert!(
-        e.contains("`control_period` = 0") && e.contains("must lie in [1e-5, 1]"),
+        e.contains("`model.control_period` = 0") && e.contains("must lie in [1e-5, 1]"),
         "{e}"
     );
 
@@ -219,13 +219,13 @@ fn bad_scenarios_fail_with_a_clear_error_and_no_output() {
         &format!("{SMALL}[model.tj]\nkp = [700.0, -1.0, 700.0]\n"),
     );
     assert!(
-        e.contains("`tj.kp[2]` = -1") && e.contains("must lie in [0, ∞)"),
+        e.contains("`model.tj.kp[2]` = -1") && e.contains("must lie in [0, ∞)"),
         "{e}"
     );
 
     let e = fails_with("substeps", &format!("{SMALL}[model.plant]\nsubsteps = 0\n"));
     assert!(
-        e.contains("`plant.substeps` = 0") && e.contains("must lie in [1, 100]"),
+        e.contains("`model.plant.substeps` = 0") && e.contains("must lie in [1, 100]"),
         "{e}"
     );
 
@@ -238,7 +238,9 @@ fn bad_scenarios_fail_with_a_clear_error_and_no_output() {
             ),
         );
         assert!(
-            e.contains(&format!("`io_delay` = {bad}")) && e.contains("must lie in [0, 1]"),
+            e.contains("`model.io_delay`")
+                && e.contains(&format!("io_delay` = {bad}"))
+                && e.contains("must lie in [0, 1]"),
             "{e}"
         );
     }

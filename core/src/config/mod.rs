@@ -218,16 +218,18 @@ impl Config {
         for p in params::PARAMS {
             for (name, value) in p.values(self) {
                 if !value.is_finite() {
-                    return Err(Error::Config(format!(
-                        "invalid parameter `{name}` = {value}: must be a finite number"
-                    )));
+                    return Err(Error::Parameter {
+                        name: name.to_string(),
+                        value: value.to_string(),
+                        reason: "must be a finite number".into(),
+                    });
                 }
                 if !p.range.contains(value) {
-                    return Err(Error::Config(format!(
-                        "invalid parameter `{name}` = {}: must lie in {}",
-                        quadleg_fmi::Number(value),
-                        p.range
-                    )));
+                    return Err(Error::Parameter {
+                        name: name.to_string(),
+                        value: quadleg_fmi::Number(value).to_string(),
+                        reason: format!("must lie in {}", p.range),
+                    });
                 }
             }
         }

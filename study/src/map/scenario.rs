@@ -269,6 +269,16 @@ fn as_map<S: serde::Serializer>(params: &[(String, f64)], s: S) -> Result<S::Ok,
     s.collect_map(params.iter().map(|(k, v)| (k, v)))
 }
 
+/// A model's refusal of a value, named by the scenario's key.
+fn keyed(key: &str, e: quadleg_core::Error) -> String {
+    match e {
+        quadleg_core::Error::Parameter { value, reason, .. } => {
+            format!("`{key}` = {value}: {reason}")
+        }
+        e => format!("`{key}`: {e}"),
+    }
+}
+
 /// Applies one `[fixed]` key to `config`; the message names the key.
 fn set_fixed(config: &mut Config, name: &str, value: &Fixed) -> Result<(), String> {
     match *value {
@@ -516,7 +526,7 @@ impl MapScenario {
             set_fixed(&mut config, name, value)?;
             config
                 .validate()
-                .map_err(|e| format!("`fixed.{name}`: {e}"))?;
+                .map_err(|e| keyed(&format!("fixed.{name}"), e))?;
         }
         let base = self.base_config().map_err(|e| e.to_string())?;
         base.validate()
@@ -527,7 +537,7 @@ impl MapScenario {
                 let mut config = base.clone();
                 params::set_by_fmi_name(&mut config, name, x)
                     .map_err(|e| format!("`{key}`: {e}"))?;
-                config.validate().map_err(|e| format!("`{key}`: {e}"))?;
+                config.validate().map_err(|e| keyed(&key, e))?;
             }
         }
         if !(self.boundary.factor.is_finite() && self.boundary.factor > 1.0) {

@@ -165,7 +165,15 @@ impl Scenario {
         // Every case's model must be runnable: catch a bad value before any run starts.
         for case in self.cases() {
             let config = self.config_for(&case);
-            config.validate()?;
+            config.validate().map_err(|e| match e {
+                // The model's key, as the scenario file writes it.
+                Error::Parameter {
+                    name,
+                    value,
+                    reason,
+                } => Error::Config(format!("`model.{name}` = {value}: {reason}")),
+                e => e,
+            })?;
             crate::sim::initial_joints(&config)
                 .map_err(|e| Error::Config(format!("deviation {:?} mm: {e}", case.deviation_mm)))?;
         }
@@ -194,17 +202,37 @@ pub fn parse_checked<T: serde::de::DeserializeOwned, E: std::fmt::Display>(
         origin: origin.into(),
         message,
     };
-    let de = toml::Deserializer::parse(text)
-        .map_err(|e| refused(plain_words(e.to_string().trim_end())))?;
+    let de = toml::Deserializer::parse(text).map_err(|e| {
+        refused(format!(
+            "{}{}",
+            at(text, e.span()),
+            plain_words(e.message().trim_end())
+        ))
+    })?;
     let scenario: T = serde_path_to_error::deserialize(de).map_err(|e| {
-        let inner = plain_words(e.inner().to_string().trim_end());
-        match e.path().to_string().as_str() {
-            "." | "" => refused(inner),
-            path => refused(format!("`{path}`: {inner}")),
+        let inner = e.inner();
+        let message = plain_words(inner.message().trim_end());
+        let place = at(text, inner.span()).trim_end_matches(": ").to_owned();
+        match (e.path().to_string().as_str(), place.is_empty()) {
+            ("." | "", true) => refused(message),
+            ("." | "", false) => refused(format!("{place}: {message}")),
+            (path, true) => refused(format!("`{path}`: {message}")),
+            (path, false) => refused(format!("`{path}` ({place}): {message}")),
         }
     })?;
     validate(&scenario).map_err(|e| refused(e.to_string()))?;
     Ok(scenario)
+}
+
+/// "line L, column C: " of a byte span of `text`, or nothing without a span.
+fn at(text: &str, span: Option<std::ops::Range<usize>>) -> String {
+    let Some(span) = span else {
+        return String::new();
+    };
+    let before = &text[..span.start.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    format!("line {line}, column {column}: ")
 }
 
 /// A serde message in a user's words: the Rust type names it ends with
