@@ -29,4 +29,7 @@ pub enum BridgeError {
     /// A tap (the recording, the live view) could not start, or failed.
     #[error("{0}")]
     Tap(String),
+    /// A tap's library refused to start it (a Foxglove channel).
+    #[error(transparent)]
+    TapSetup(#[from] crate::tap::TapError),
 }

@@ -16,7 +16,7 @@ use quadleg_ros2::topics::{self, LegTopics};
 use quadleg_ros2::{Encoder, Topic};
 
 use crate::error::BridgeError;
-use crate::tap::{Item, Outcome, Tap, drain};
+use crate::tap::{Item, Outcome, Tap, TapError, drain};
 
 /// Where `--foxglove` serves without an address.
 pub const DEFAULT_ADDR: &str = "127.0.0.1:8765";
@@ -34,12 +34,12 @@ const BATCH: Duration = Duration::from_millis(2);
 /// link) loses nothing.
 pub const CLIENT_BACKLOG: usize = 32_768;
 
-fn channel(topic: &str, ty: &'static MessageType) -> Result<Arc<RawChannel>, String> {
+fn channel(topic: &str, ty: &'static MessageType) -> Result<Arc<RawChannel>, TapError> {
     ChannelBuilder::new(topic)
         .message_encoding(MESSAGE_ENCODING)
         .schema(Schema::new(ty.name, SCHEMA_ENCODING, ty.text().as_bytes()))
         .build_raw()
-        .map_err(|e| format!("cannot create the Foxglove channel {topic}: {e}"))
+        .map_err(|e| TapError::failed(format!("cannot create the Foxglove channel {topic}"), e))
 }
 
 /// The protocol replays nothing to a new subscriber: this sends the URDF to each
@@ -84,11 +84,11 @@ pub fn start(addr: SocketAddr, prefix_frames: bool) -> Result<(Tap, SocketAddr),
         .start_blocking()
         .map_err(|e| BridgeError::Tap(format!("cannot serve Foxglove on {addr}: {e}")))?;
     let bound = SocketAddr::new(addr.ip(), handle.port());
-    let rd = channel(topics::ROBOT_DESCRIPTION, &schema::STRING).map_err(BridgeError::Tap)?;
+    let rd = channel(topics::ROBOT_DESCRIPTION, &schema::STRING)?;
     let _ = latch
         .robot_description
         .set((rd, quadleg_ros2::sample::string_message(quadleg_ros2::URDF)));
-    let tf = channel(topics::TF, &schema::TF_MESSAGE).map_err(BridgeError::Tap)?;
+    let tf = channel(topics::TF, &schema::TF_MESSAGE)?;
     let tap = Tap::spawn("live view", QUEUE, move |rx| {
         let outcome = serve(rx, &tf, prefix_frames);
         let _ = handle.stop();
@@ -131,7 +131,7 @@ fn log(
     tf: &Arc<RawChannel>,
     prefix_frames: bool,
     item: &Item,
-) -> Result<(), String> {
+) -> Result<(), TapError> {
     if !legs.contains_key(&item.leg) {
         let names = LegTopics::of(&item.leg);
         let mut channels = Vec::with_capacity(Topic::ALL.len());

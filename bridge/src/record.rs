@@ -10,7 +10,7 @@ use std::time::Duration;
 use quadleg_ros2::{Options, Recorder};
 
 use crate::error::BridgeError;
-use crate::tap::{Item, Outcome, Tap, drain, unix_time_ns};
+use crate::tap::{Item, Outcome, Tap, TapError, drain, unix_time_ns};
 
 /// Samples the recording may fall behind by before it loses any: 32 s of one
 /// leg at 1 kHz, 8.4 MB.
@@ -54,7 +54,8 @@ fn chain(e: &dyn std::error::Error) -> String {
 }
 
 fn write(rx: Receiver<Item>, mut recorder: FileRecorder, path: &Path) -> Outcome {
-    let fail = |e: &dyn std::fmt::Display| format!("recording to {}: {e}", path.display());
+    let what = format!("recording to {}", path.display());
+    let fail = |e: &dyn std::fmt::Display| TapError::failed(what.clone(), e);
     let stopped = |e: &str| {
         eprintln!(
             "quadleg-bridge: {}; the recording stops, the bridge goes on",

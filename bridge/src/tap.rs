@@ -22,8 +22,49 @@ pub struct Item {
     pub time_ns: u64,
 }
 
-/// What a tap says when it ends.
-pub type Outcome = Result<String, String>;
+/// Why a tap stopped working: what it was doing, and the library's message with
+/// its causes; or its thread panicked.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum TapError {
+    #[error("{what}: {detail}")]
+    Failed { what: String, detail: String },
+    #[error("the {tap} thread panicked")]
+    Panicked { tap: &'static str },
+}
+
+impl TapError {
+    pub fn failed(what: impl Into<String>, detail: impl std::fmt::Display) -> Self {
+        TapError::Failed {
+            what: what.into(),
+            detail: detail.to_string(),
+        }
+    }
+}
+
+/// What a tap says when it ends: its summary, or why it failed.
+pub type Outcome = Result<String, TapError>;
+
+/// How a tap ended, and the samples it had no room for.
+#[derive(Debug)]
+pub struct Closed {
+    pub outcome: Outcome,
+    pub dropped: u64,
+    pub offered: u64,
+}
+
+impl Closed {
+    /// "; N of M samples lost (the NAME fell behind)", or nothing.
+    fn lost(&self, name: &str) -> String {
+        if self.dropped > 0 {
+            format!(
+                "; {} of {} samples lost (the {name} fell behind)",
+                self.dropped, self.offered
+            )
+        } else {
+            String::new()
+        }
+    }
+}
 
 pub struct Tap {
     name: &'static str,
@@ -66,7 +107,7 @@ impl Tap {
     }
 
     /// Closes the queue, waits for the tap to finish what it holds, and reports.
-    pub fn close(self) -> Outcome {
+    pub fn close(self) -> Closed {
         let Self {
             name,
             tx,
@@ -77,15 +118,11 @@ impl Tap {
         drop(tx);
         let outcome = worker
             .join()
-            .unwrap_or_else(|_| Err(format!("the {name} thread panicked")));
-        let lost = if dropped > 0 {
-            format!("; {dropped} of {offered} samples lost (the {name} fell behind)")
-        } else {
-            String::new()
-        };
-        match outcome {
-            Ok(s) => Ok(format!("{s}{lost}")),
-            Err(e) => Err(format!("{e}{lost}")),
+            .unwrap_or(Err(TapError::Panicked { tap: name }));
+        Closed {
+            outcome,
+            dropped,
+            offered,
         }
     }
 }
@@ -131,10 +168,12 @@ impl Taps {
         let mut failed = Vec::new();
         for tap in self.0 {
             let name = tap.name;
-            match tap.close() {
-                Ok(s) => eprintln!("quadleg-bridge: {s}"),
+            let closed = tap.close();
+            let lost = closed.lost(name);
+            match closed.outcome {
+                Ok(s) => eprintln!("quadleg-bridge: {s}{lost}"),
                 Err(e) => {
-                    eprintln!("quadleg-bridge: {name}: {e}");
+                    eprintln!("quadleg-bridge: {name}: {e}{lost}");
                     failed.push(name);
                 }
             }

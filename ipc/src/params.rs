@@ -1,10 +1,11 @@
 //! The leg's parameters as a CONFIGURE request carries them, and back.
 
-use quadleg_leg::{Leg, Link, PlantConfig, Vec3};
+use quadleg_leg::{Error, Leg, Link, PlantConfig, Vec3};
 use quadleg_msgs::PlantParams;
 
-/// The plant's numbers from a CONFIGURE request, checked.
-pub fn leg_from(params: &PlantParams) -> Result<(Leg, PlantConfig), String> {
+/// The plant's numbers from a CONFIGURE request, checked: the leg's own
+/// error names the first number out of its range.
+pub fn leg_from(params: &PlantParams) -> Result<(Leg, PlantConfig), Error> {
     let link = |i: usize| Link {
         mass: params.mass[i],
         length: params.length[i],
@@ -19,8 +20,8 @@ pub fn leg_from(params: &PlantParams) -> Result<(Leg, PlantConfig), String> {
         substeps: params.substeps,
         mass_uncertainty: params.mass_uncertainty,
     };
-    leg.validate().map_err(|e| e.to_string())?;
-    config.validate().map_err(|e| e.to_string())?;
+    leg.validate()?;
+    config.validate()?;
     Ok((leg, config))
 }
 

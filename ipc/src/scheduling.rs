@@ -17,10 +17,55 @@ pub use elsewhere::*;
 #[cfg(target_os = "linux")]
 pub use linux::*;
 
+/// A real-time request the OS can refuse.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Request {
+    /// SCHED_FIFO at this priority (1–99).
+    Fifo(i32),
+    /// The calling thread pinned to this CPU.
+    Cpu(usize),
+    /// mlockall of present and future pages.
+    LockMemory,
+    /// A timer slack of 1 ns.
+    TimerSlack,
+}
+
+impl core::fmt::Display for Request {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Request::Fifo(p) => write!(f, "SCHED_FIFO priority {p}"),
+            Request::Cpu(cpu) => write!(f, "CPU affinity {cpu}"),
+            Request::LockMemory => f.write_str("mlockall"),
+            Request::TimerSlack => f.write_str("timer slack"),
+        }
+    }
+}
+
+/// The OS refused `request`, for `reason` (its error text, or why the request
+/// cannot be made here). A caller runs on without what it asked for.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{request} refused: {reason}")]
+pub struct Refused {
+    pub request: Request,
+    pub reason: String,
+}
+
+impl Refused {
+    /// `request` refused with the OS's last error.
+    #[cfg(target_os = "linux")]
+    fn last_os_error(request: Request) -> Self {
+        Refused {
+            request,
+            reason: std::io::Error::last_os_error().to_string(),
+        }
+    }
+}
+
 /// What [`request`] got from the OS.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Granted {
     pub granted: Vec<String>,
+    /// What the OS refused, each as its message.
     pub refused: Vec<String>,
 }
 
@@ -29,11 +74,11 @@ pub struct Granted {
 /// the caller runs on without it.
 pub fn request(who: &str, priority: Option<i32>, cpu: Option<usize>) -> Granted {
     let mut out = Granted::default();
-    let mut try_ = |what: String, r: Result<(), String>| match r {
+    let mut try_ = |what: String, r: Result<(), Refused>| match r {
         Ok(()) => out.granted.push(what),
         Err(e) => {
             eprintln!("{who}: warning: {e}; running without it");
-            out.refused.push(e);
+            out.refused.push(e.to_string());
         }
     };
     try_("timer slack 1 ns".into(), tight_timer_slack());

@@ -267,26 +267,70 @@ macro_rules! message {
     };
 }
 
+/// How a [`Message`]'s rows fail to tile its struct.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum LayoutError {
+    /// A field is not where the rows before it end.
+    Misplaced {
+        message: &'static str,
+        field: &'static str,
+        offset: usize,
+        expected: usize,
+    },
+    /// The rows end before or after the struct does.
+    Size {
+        message: &'static str,
+        size: usize,
+        covered: usize,
+    },
+}
+
+impl core::fmt::Display for LayoutError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            LayoutError::Misplaced {
+                message,
+                field,
+                offset,
+                expected,
+            } => write!(
+                f,
+                "{message}.{field} is at {offset} but the rows say {expected}"
+            ),
+            LayoutError::Size {
+                message,
+                size,
+                covered,
+            } => write!(f, "{message} has {size} bytes but its rows cover {covered}"),
+        }
+    }
+}
+
+impl std::error::Error for LayoutError {}
+
 impl Message {
     /// Whether the rows tile the struct: contiguous, in order, to its last byte.
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), LayoutError> {
         let mut at = 0;
         for f in self.fields {
             if f.offset != at {
-                return Err(format!(
-                    "{}.{} is at {} but the rows say {at}",
-                    self.name, f.name, f.offset
-                ));
+                return Err(LayoutError::Misplaced {
+                    message: self.name,
+                    field: f.name,
+                    offset: f.offset,
+                    expected: at,
+                });
             }
             at += f.scalar.size() * f.count;
         }
         if at == self.size {
             Ok(())
         } else {
-            Err(format!(
-                "{} has {} bytes but its rows cover {at}",
-                self.name, self.size
-            ))
+            Err(LayoutError::Size {
+                message: self.name,
+                size: self.size,
+                covered: at,
+            })
         }
     }
 

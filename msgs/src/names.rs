@@ -7,8 +7,27 @@ use core::fmt;
 #[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct LegName(String);
 
+/// A name that is not a [`LegName`]. The contract crate has no dependencies, so
+/// this error is written out by hand rather than with thiserror.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct InvalidLegName {
+    pub name: String,
+}
+
+impl fmt::Display for InvalidLegName {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "invalid leg name `{}`: use 1 to 32 characters of A-Z, a-z, 0-9, '_' and '-'",
+            self.name
+        )
+    }
+}
+
+impl std::error::Error for InvalidLegName {}
+
 impl LegName {
-    pub fn new(name: &str) -> Result<Self, String> {
+    pub fn new(name: &str) -> Result<Self, InvalidLegName> {
         let ok = !name.is_empty()
             && name.len() <= 32
             && name
@@ -17,9 +36,9 @@ impl LegName {
         if ok {
             Ok(Self(name.to_owned()))
         } else {
-            Err(format!(
-                "invalid leg name `{name}`: use 1 to 32 characters of A-Z, a-z, 0-9, '_' and '-'"
-            ))
+            Err(InvalidLegName {
+                name: name.to_owned(),
+            })
         }
     }
 

@@ -9,7 +9,7 @@
 use std::path::PathBuf;
 
 use quadleg_msgs::REALTIME_VERSION;
-use quadleg_msgs::names::LegName;
+use quadleg_msgs::names::{InvalidLegName, LegName};
 
 use crate::runner::MAX_LEGS;
 
@@ -68,8 +68,8 @@ pub enum FmuError {
 pub enum RunError {
     #[error("{count} legs: one runner serves up to {MAX_LEGS}")]
     TooManyLegs { count: usize },
-    #[error("{0}")]
-    LegName(String),
+    #[error(transparent)]
+    LegName(#[from] InvalidLegName),
     #[error("leg `{0}` is named twice")]
     LegNamedTwice(LegName),
     #[error("{0} (build it with `cargo xtask fmu`, or give --fmu PATH)")]

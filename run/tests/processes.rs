@@ -673,8 +673,8 @@ fn a_refused_real_time_option_is_said_once_and_the_run_goes_on() {
     let err = stderr(&o);
     assert!(o.status.success(), "{err}");
     assert_eq!(
-        err.matches("CPU 1000 is beyond CPU_SETSIZE").count()
-            + err.matches("CPU affinity 1000 refused").count(),
+        err.matches("CPU affinity 1000 refused: beyond CPU_SETSIZE")
+            .count(),
         1,
         "{err}"
     );

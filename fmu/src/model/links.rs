@@ -127,7 +127,7 @@ impl fmt::Debug for Links {
 
 impl Links {
     pub fn connect_plant(&mut self, shm: &ShmSettings) -> Result<(), String> {
-        let leg = LegName::new(&shm.leg)?;
+        let leg = LegName::new(&shm.leg).map_err(|e| e.to_string())?;
         let wait = WaitPolicy {
             spin: Duration::from_secs_f64(shm.spin),
             timeout: Duration::from_secs_f64(shm.timeout),
@@ -156,7 +156,7 @@ impl Links {
         if self.telemetry.is_some() {
             return Ok(None);
         }
-        let leg = LegName::new(&shm.leg)?;
+        let leg = LegName::new(&shm.leg).map_err(|e| e.to_string())?;
         let publisher = TelemetryPublisher::new(&leg).map_err(|e| e.to_string())?;
         let note = publisher.note().map(str::to_owned);
         let publisher: Arc<Mutex<dyn TelemetrySink>> = Arc::new(Mutex::new(publisher));

@@ -278,7 +278,7 @@ fn build() -> Vec<Var> {
         "The leg whose iceoryx2 services to use: quadleg/<leg>/plant/* and quadleg/<leg>/telemetry",
         Value::String(
             Access::read_write(|m: &mut Fmu| m.shm.leg.clone(), |m, s| m.shm.leg = s)
-                .checked(|s: &String| LegName::new(s).map(|_| ())),
+                .checked(|s: &String| LegName::new(s).map(|_| ()).map_err(|e| e.to_string())),
         ),
     ));
     v.push(Var::new(

@@ -2,6 +2,8 @@
 //! sleeps, and a refusal for every real-time request.
 
 use std::sync::OnceLock;
+
+use super::{Refused, Request};
 use std::time::{Duration, Instant};
 
 /// Why a request is refused here.
@@ -31,20 +33,25 @@ pub fn spin_until(deadline_ns: u64) {
     }
 }
 
-pub fn set_fifo(priority: i32) -> Result<(), String> {
-    Err(format!(
-        "SCHED_FIFO priority {priority} refused: {NOT_LINUX}"
-    ))
+fn refused(request: Request) -> Result<(), Refused> {
+    Err(Refused {
+        request,
+        reason: NOT_LINUX.to_owned(),
+    })
 }
 
-pub fn pin_to(cpu: usize) -> Result<(), String> {
-    Err(format!("CPU affinity {cpu} refused: {NOT_LINUX}"))
+pub fn set_fifo(priority: i32) -> Result<(), Refused> {
+    refused(Request::Fifo(priority))
 }
 
-pub fn lock_memory() -> Result<(), String> {
-    Err(format!("mlockall refused: {NOT_LINUX}"))
+pub fn pin_to(cpu: usize) -> Result<(), Refused> {
+    refused(Request::Cpu(cpu))
 }
 
-pub fn tight_timer_slack() -> Result<(), String> {
-    Err(format!("timer slack refused: {NOT_LINUX}"))
+pub fn lock_memory() -> Result<(), Refused> {
+    refused(Request::LockMemory)
+}
+
+pub fn tight_timer_slack() -> Result<(), Refused> {
+    refused(Request::TimerSlack)
 }

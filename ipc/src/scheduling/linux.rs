@@ -1,5 +1,7 @@
 //! Linux's real-time calls.
 
+use super::{Refused, Request};
+
 /// CLOCK_MONOTONIC, ns: the one time base of protocol 2.
 pub fn monotonic_ns() -> u64 {
     let mut ts = libc::timespec {
@@ -47,7 +49,7 @@ pub fn spin_until(deadline_ns: u64) {
 }
 
 /// SCHED_FIFO at `priority` (1–99) for the calling thread.
-pub fn set_fifo(priority: i32) -> Result<(), String> {
+pub fn set_fifo(priority: i32) -> Result<(), Refused> {
     let param = libc::sched_param {
         sched_priority: priority,
     };
@@ -55,58 +57,49 @@ pub fn set_fifo(priority: i32) -> Result<(), String> {
     if unsafe { libc::sched_setscheduler(0, libc::SCHED_FIFO, &param) } == 0 {
         Ok(())
     } else {
-        Err(format!(
-            "SCHED_FIFO priority {priority} refused: {}",
-            std::io::Error::last_os_error()
-        ))
+        Err(Refused::last_os_error(Request::Fifo(priority)))
     }
 }
 
 /// Pins the calling thread to `cpu`.
-pub fn pin_to(cpu: usize) -> Result<(), String> {
+pub fn pin_to(cpu: usize) -> Result<(), Refused> {
     // SAFETY: a zeroed cpu_set_t is a valid empty set; CPU_SET writes within it
     // for cpu < CPU_SETSIZE, which is checked first.
     unsafe {
         if cpu >= libc::CPU_SETSIZE as usize {
-            return Err(format!("CPU {cpu} is beyond CPU_SETSIZE"));
+            return Err(Refused {
+                request: Request::Cpu(cpu),
+                reason: format!("beyond CPU_SETSIZE ({})", libc::CPU_SETSIZE),
+            });
         }
         let mut set: libc::cpu_set_t = std::mem::zeroed();
         libc::CPU_SET(cpu, &mut set);
         if libc::sched_setaffinity(0, size_of::<libc::cpu_set_t>(), &set) == 0 {
             Ok(())
         } else {
-            Err(format!(
-                "CPU affinity {cpu} refused: {}",
-                std::io::Error::last_os_error()
-            ))
+            Err(Refused::last_os_error(Request::Cpu(cpu)))
         }
     }
 }
 
 /// Locks the process's memory, present and future, so that no page fault waits
 /// for the disk in the loop.
-pub fn lock_memory() -> Result<(), String> {
+pub fn lock_memory() -> Result<(), Refused> {
     // SAFETY: mlockall takes flags only.
     if unsafe { libc::mlockall(libc::MCL_CURRENT | libc::MCL_FUTURE) } == 0 {
         Ok(())
     } else {
-        Err(format!(
-            "mlockall refused: {}",
-            std::io::Error::last_os_error()
-        ))
+        Err(Refused::last_os_error(Request::LockMemory))
     }
 }
 
 /// Timer slack of 1 ns for the calling thread: Linux otherwise lets a normal
 /// thread's sleeps end up to 50 µs late, to batch wake-ups.
-pub fn tight_timer_slack() -> Result<(), String> {
+pub fn tight_timer_slack() -> Result<(), Refused> {
     // SAFETY: PR_SET_TIMERSLACK takes one integer argument.
     if unsafe { libc::prctl(libc::PR_SET_TIMERSLACK, 1 as libc::c_ulong) } == 0 {
         Ok(())
     } else {
-        Err(format!(
-            "timer slack refused: {}",
-            std::io::Error::last_os_error()
-        ))
+        Err(Refused::last_os_error(Request::TimerSlack))
     }
 }
