@@ -8,7 +8,7 @@ use super::boundary::Found;
 use super::{Map, Status};
 use crate::Error;
 use crate::control::ControllerKind::{self, ATJ, SMC, TJ};
-use crate::study::figures::{Figure, Panel, Plot};
+use crate::study::figures::{ColorScale, Figure, Panel, Plot};
 use crate::study::{Scenario, run_study};
 
 /// Heatmap figures drawn at most; a bigger grid has its planes in the table.
@@ -95,37 +95,60 @@ fn heatmap(map: &Map, plane: &Plane, k: usize, energy: bool) -> Figure {
                     .filter_map(|(&l, d)| boundary_of(map, l).map(|u| (100.0 * u, *d)))
                     .collect()
             };
-            let (lo, hi) = values
-                .iter()
-                .filter(|v| v.is_finite())
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-                    (lo.min(*v), hi.max(*v))
-                });
-            // Each panel has its own colour scale, so its title gives the scale's ends.
-            let what = if energy {
-                "energy (J)"
-            } else {
-                "RMSE norm (mm)"
-            };
-            Panel {
-                title: format!("{kind}: {what}, {lo:.2e} (dark) to {hi:.2e} (light), log scale"),
-                x_label: "mass uncertainty (%)".into(),
-                y_label: "deviation (mm)".into(),
-                plot: Plot::Heatmap {
+            Panel::new(
+                kind.to_string(),
+                "mass uncertainty (%)",
+                "deviation (mm)",
+                Plot::Heatmap {
                     x: x.clone(),
                     y: y.clone(),
                     values,
                     line,
                 },
-            }
+            )
         })
         .collect::<Vec<_>>();
-    Figure {
-        stem: format!("{}_{k}", if energy { "map_energy" } else { "map_rmse" }),
-        rows: 1,
-        cols: panels.len(),
+    // One colour scale for every panel, so that a colour means one value across
+    // the controllers.
+    let (lo, hi) = panels
+        .iter()
+        .flat_map(|p| match &p.plot {
+            Plot::Heatmap { values, .. } => values.as_slice(),
+            _ => &[],
+        })
+        .filter(|v| v.is_finite() && **v > 0.0)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(*v), hi.max(*v))
+        });
+    let (lo, hi) = if lo.is_finite() && lo < hi {
+        (lo, hi)
+    } else if lo.is_finite() {
+        (lo / 10.0, lo * 10.0)
+    } else {
+        (0.1, 10.0)
+    };
+    let (what, unit) = if energy {
+        ("Control energy", "energy (J)")
+    } else {
+        ("RMSE norm", "RMSE norm (mm)")
+    };
+    let mut figure = Figure::new(
+        format!("{}_{k}", if energy { "map_energy" } else { "map_rmse" }),
+        1,
+        panels.len(),
         panels,
-    }
+    );
+    figure.title = Some(format!(
+        "{what} over deviation × mass at {}; one log colour scale, black: did not finish{}",
+        plane.title,
+        if energy { "" } else { "; white: the boundary" }
+    ));
+    figure.scale = Some(ColorScale {
+        lo,
+        hi,
+        label: unit.into(),
+    });
+    figure
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -392,17 +415,27 @@ fn report(map: &Map, planes: &[Plane]) -> Result<String, Error> {
     Ok(r)
 }
 
+/// The heatmaps of the first [`MAX_PLANES`] planes: the RMSE norm's and the
+/// energy's for each.
+pub fn figures(map: &Map) -> Vec<Figure> {
+    figures_of(map, &planes(map))
+}
+
+fn figures_of(map: &Map, planes: &[Plane]) -> Vec<Figure> {
+    planes
+        .iter()
+        .take(MAX_PLANES)
+        .enumerate()
+        .flat_map(|(k, p)| [heatmap(map, p, k, false), heatmap(map, p, k, true)])
+        .collect()
+}
+
 /// Writes `boundary.csv`, the heatmaps and `report.md` into `out`.
 pub fn write(map: &Map, out: &FsPath) -> Result<(), Error> {
     let path = out.join("boundary.csv");
     std::fs::write(&path, boundaries_csv(map)).map_err(Error::io("write", &path))?;
     let planes = planes(map);
-    let figures: Vec<Figure> = planes
-        .iter()
-        .take(MAX_PLANES)
-        .enumerate()
-        .flat_map(|(k, p)| [heatmap(map, p, k, false), heatmap(map, p, k, true)])
-        .collect();
+    let figures = figures_of(map, &planes);
     let dir = out.join("figures");
     std::fs::create_dir_all(&dir).map_err(Error::io("create", &dir))?;
     for f in &figures {
