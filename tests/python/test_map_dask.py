@@ -223,6 +223,28 @@ def test_the_command_line_writes_the_rust_files(client, small, tmp_path):
     assert_same_table(pd.read_parquet(tmp_path / "py/map.parquet"), parquet)
 
 
+def test_the_table_alone_refuses_a_quadleg_map_output_before_any_run(small, tmp_path):
+    """Without --report the command writes map.csv and map.parquet only; over a
+    `quadleg map` output that would leave its report and figures describing
+    another table, so it refuses before it runs, and the output is untouched."""
+    _, out, _, _ = small
+    before = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
+    path = scenario_file(tmp_path, SMALL)
+    env = {**os.environ, "QUADLEG_FMU": str(FMU), "QUADLEG_BIN": str(QUADLEG), "PYTHONPATH": str(ROOT / "python")}
+    args = ["-m", "quadleg", "map", path, "--out", out]
+    r = subprocess.run([sys.executable, *map(str, args)], env=env, capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2, r.stderr
+    assert "holds a `quadleg map` output" in r.stderr and "nothing was run" in r.stderr, r.stderr
+    after = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
+    assert after == before
+    # A user's file as --out is refused the same way, and kept.
+    mine = tmp_path / "notes.txt"
+    mine.write_text("mine")
+    r = subprocess.run([sys.executable, *map(str, ["-m", "quadleg", "map", path, "--out", mine])], env=env, capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and "is a file" in r.stderr, r.stderr
+    assert mine.read_text() == "mine"
+
+
 def test_a_worker_killed_mid_map_costs_no_row(client, small):
     """The first chunk back kills a worker that is running another one; the
     scheduler runs that chunk again and the table is whole, each row once."""

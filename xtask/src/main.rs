@@ -166,30 +166,55 @@ fn test() -> Result {
 /// features for what it shares with the others (docs/architecture.md,
 /// "Features"). Only the workspace's own crates may compile, where a test turns
 /// on a feature of its own crate (the runner's fault injection).
+/// The builds the README and docs run, each as they run it: `--bin` (unlike
+/// `-p`) resolves features over the whole workspace, as a plain build does.
+const DOCUMENTED_BUILDS: [&[&str]; 7] = [
+    &["xtask", "fmu"],
+    &["build", "--release", "--bin", "quadleg"],
+    &["build", "--release", "--bin", "quadleg-run"],
+    &["build", "--release", "--bin", "quadleg-bridge"],
+    &["build", "--release", "--bin", "quadleg-plant"],
+    &["build", "--release"],
+    &["test", "--release", "--no-run"],
+];
+
+/// Once each documented build has run, running any of them again, in either
+/// order, compiles no dependency: two that resolved different features would
+/// rebuild each other's (zenoh's stack took 6 minutes).
 fn no_rebuilds() -> Result {
-    for args in [
-        &["build", "--release"][..],
-        &["test", "--release", "--no-run"],
-    ] {
+    // Most ran in the tests; this makes sure that each has.
+    for args in DOCUMENTED_BUILDS {
+        cargo_log(args)?;
+    }
+    // Every pair in both orders: A then B in the forward pass, B then A in the reverse.
+    let forward = DOCUMENTED_BUILDS.iter();
+    for args in forward.clone().chain(forward.rev()) {
         let shown = format!("cargo {}", args.join(" "));
         eprintln!("xtask: $ {shown} (must compile no dependency)");
-        let out = cargo()
-            .args(args)
-            .output()
-            .map_err(|e| format!("cannot start {shown}: {e}"))?;
-        let log = String::from_utf8_lossy(&out.stderr);
-        if !out.status.success() {
-            return Err(format!("{shown} failed ({}):\n{log}", out.status));
-        }
+        let log = cargo_log(args)?;
         let deps = dependencies_compiled(&log);
         if !deps.is_empty() {
             return Err(format!(
-                "{shown} after the test's builds compiled dependencies again, so two commands resolve different features: {}",
+                "{shown}, after every documented build had run, compiled dependencies again, so two of them resolve different features: {}",
                 deps.join(", ")
             ));
         }
     }
     Ok(())
+}
+
+/// Runs cargo with `args` and returns its stderr, where it logs what it compiles.
+fn cargo_log(args: &[&str]) -> Result<String> {
+    let shown = format!("cargo {}", args.join(" "));
+    let out = cargo()
+        .args(args)
+        .output()
+        .map_err(|e| format!("cannot start {shown}: {e}"))?;
+    let log = String::from_utf8_lossy(&out.stderr).into_owned();
+    if !out.status.success() {
+        return Err(format!("{shown} failed ({}):\n{log}", out.status));
+    }
+    Ok(log)
 }
 
 /// The dependencies a cargo log says it compiled: `Compiling name vX` lines
