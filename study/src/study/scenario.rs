@@ -91,7 +91,8 @@ impl Scenario {
                 t.remove(leaf);
             }
         }
-        toml::to_string_pretty(&table).expect("a table prints")
+        // Not pretty: that writes each vector one number per line.
+        toml::to_string(&table).expect("a table prints")
     }
 
     pub fn from_file(path: &FsPath) -> Result<Self, Error> {
