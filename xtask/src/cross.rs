@@ -60,7 +60,7 @@ enum Route {
 
 /// `target/cross/`: the tools this module installs, and the cross builds.
 pub fn dir() -> PathBuf {
-    crate::package::target_dir(&root()).join("cross")
+    crate::target_dir(&root()).join("cross")
 }
 
 /// Where `platform`'s build puts its artifacts: `<dir>/<triple>/release/`.

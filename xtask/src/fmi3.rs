@@ -6,7 +6,8 @@
 use std::fs;
 use std::path::{Path, PathBuf};
 
-use crate::package::{Built, target_dir, zip};
+use crate::package::{Built, zip};
+use crate::target_dir;
 use crate::{Result, refresh};
 
 /// Packages the FMI 3.0 FMU of every built FMU whose generator wrote FMI 3.0

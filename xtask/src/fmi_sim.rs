@@ -10,7 +10,7 @@
 use std::path::Path;
 use std::process::Command;
 
-use crate::package::target_dir;
+use crate::target_dir;
 use crate::{Result, cargo, root, run};
 
 /// The version whose CLI and CSV `tests/python/fmisim_study.py` knows.

@@ -79,6 +79,13 @@ fn root() -> PathBuf {
         .to_path_buf()
 }
 
+/// Where cargo builds: `$CARGO_TARGET_DIR`, or `target/` in `root`. Here, at the
+/// crate's root, so that the modules that need it (cross builds, packaging, the
+/// FMI host) depend on no sibling for it.
+fn target_dir(root: &Path) -> PathBuf {
+    env::var_os("CARGO_TARGET_DIR").map_or_else(|| root.join("target"), PathBuf::from)
+}
+
 fn cargo() -> Command {
     let mut cmd = Command::new(env::var_os("CARGO").unwrap_or_else(|| "cargo".into()));
     cmd.current_dir(root());

@@ -2,7 +2,6 @@
 //! with the files its generator writes, zipped as
 //! `target/fmu/<modelIdentifier>.fmu`.
 
-use std::env;
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -11,7 +10,7 @@ use std::process::Command;
 use quadleg_fmi::Platform;
 
 use crate::cross;
-use crate::{Result, cargo, debian, refresh, run};
+use crate::{Result, cargo, debian, refresh, run, target_dir};
 
 /// The most a shipped FMU library may weigh, per platform: Windows DLLs carry
 /// the standard library's Windows code and come out larger.
@@ -89,10 +88,6 @@ impl Built {
         }
         Ok(entries)
     }
-}
-
-pub fn target_dir(root: &Path) -> PathBuf {
-    env::var_os("CARGO_TARGET_DIR").map_or_else(|| root.join("target"), PathBuf::from)
 }
 
 /// The file cargo writes for a cdylib named `name` on `platform`.

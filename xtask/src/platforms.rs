@@ -27,7 +27,7 @@ pub fn hosts() -> Result<Vec<Host>> {
     let mut hosts = vec![Host {
         platform: Platform::X86_64Linux,
         runner: Vec::new(),
-        host: crate::package::target_dir(&root()).join("release/quadleg-fmi-host"),
+        host: crate::target_dir(&root()).join("release/quadleg-fmi-host"),
     }];
     for platform in [Platform::Aarch64Linux, Platform::X86_64Windows] {
         let exe = match platform {

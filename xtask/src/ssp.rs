@@ -13,7 +13,8 @@ use quadleg_fmi::fmi2::xml::{Element, ModelDescription};
 use serde::Serialize;
 
 use crate::Result;
-use crate::package::{Built, target_dir, zip, zip_bytes};
+use crate::package::{Built, zip, zip_bytes};
+use crate::target_dir;
 
 /// The system's name, and the archive's.
 const NAME: &str = "QuadLegSystem";

@@ -11,7 +11,7 @@
 use std::fs;
 use std::path::PathBuf;
 
-use crate::package::target_dir;
+use crate::target_dir;
 use crate::{Result, cargo, root, run};
 
 /// The bridge's own zenoh version (bridge/Cargo.toml).
