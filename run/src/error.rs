@@ -74,6 +74,13 @@ pub enum RunError {
     LegNamedTwice(LegName),
     #[error("{0} (build it with `cargo xtask fmu`, or give --fmu PATH)")]
     Load(Box<FmuError>),
+    /// No `--fmu`, and no FMU in any of the places looked ([`crate::locate`]).
+    #[error(
+        "no FMU: none given with --fmu PATH, and no {} in {}. Build it with `cargo xtask fmu`, or install a bundle",
+        crate::locate::FMU_NAME,
+        looked.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
+    )]
+    NoFmu { looked: Vec<std::path::PathBuf> },
     #[error("--set {text}: {why}")]
     Set { text: String, why: String },
     #[error("--duration {0}: use more than 0 and at most a day")]

@@ -9,6 +9,7 @@ pub mod error;
 pub mod faults;
 pub mod fmu;
 pub mod leg;
+pub mod locate;
 pub mod runner;
 pub mod start;
 pub mod stats;
@@ -38,7 +39,9 @@ pub struct Cli {
     /// A leg to control; repeat for up to 4 (one loop, one clock: the first leg's plant).
     #[arg(long = "leg", required = true)]
     pub legs: Vec<String>,
-    /// The controller FMU [default: QuadLegController.fmu from `cargo xtask fmu`].
+    /// The controller FMU [default: the first QuadLegController.fmu found in
+    /// <prefix>/share/quadleg/ beside this binary's bin/, target/fmu/ beside its
+    /// target/<profile>/, then ./target/fmu/].
     #[arg(long)]
     pub fmu: Option<PathBuf>,
     /// A start value, NAME=VALUE (repeatable): any parameter, e.g. controller=TJ.

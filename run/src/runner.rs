@@ -3,7 +3,7 @@
 //! and the results written, also after a failure.
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
@@ -29,21 +29,13 @@ pub const MAX_LEGS: usize = 4;
 /// How long the runner waits for a plant at start-up.
 const STARTUP: Duration = Duration::from_secs(2);
 
-/// The packaged FMU: `target/fmu/` beside the `target/<profile>/` this binary is in,
-/// or under the working directory.
-fn default_fmu() -> PathBuf {
-    let name = "QuadLegController.fmu";
-    std::env::current_exe()
-        .ok()
-        .and_then(|exe| Some(exe.parent()?.parent()?.join("fmu").join(name)))
-        .filter(|p| p.is_file())
-        .unwrap_or_else(|| Path::new("target/fmu").join(name))
-}
-
 pub fn run(cli: &Cli, stop: &AtomicBool) -> Result<(), RunError> {
     node::quiet_logs();
     let names = leg_names(cli)?;
-    let path = cli.fmu.clone().unwrap_or_else(default_fmu);
+    let path = match &cli.fmu {
+        Some(p) => p.clone(),
+        None => crate::locate::default_fmu().map_err(|looked| RunError::NoFmu { looked })?,
+    };
     let fmu = Fmu::load(&path).map_err(|e| RunError::Load(e.into()))?;
     let sets = cli
         .sets

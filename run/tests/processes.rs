@@ -776,3 +776,46 @@ fn a_terminal_shows_a_status_line_each_second_unless_quiet() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(!stderr(&o).contains("\x1b[2K"), "{}", stderr(&o));
 }
+
+/// Installed as a bundle lays it out (`<prefix>/bin/quadleg-run` beside
+/// `<prefix>/share/quadleg/`), outside any workspace, the runner finds its FMU
+/// with no `--fmu`; with none there it says every place it looked.
+#[test]
+fn an_installed_runner_finds_its_fmu_under_share_or_says_where_it_looked() {
+    let _cores = shared_cores();
+    let prefix = temp("prefix");
+    let bin = prefix.join("bin");
+    let share = prefix.join("share/quadleg");
+    std::fs::create_dir_all(&bin).unwrap();
+    std::fs::create_dir_all(&share).unwrap();
+    let exe = bin.join("quadleg-run");
+    std::fs::copy(RUN, &exe).unwrap();
+    let leg = unique_leg("prefix");
+    let run = |args: &[&str]| {
+        Command::new(&exe)
+            .args(["--leg", &leg, "--plant-timeout", "2"])
+            .args(args)
+            .current_dir(&prefix)
+            .output()
+            .unwrap()
+    };
+    let o = run(&["--duration", "0.2"]);
+    let err = stderr(&o);
+    assert!(!o.status.success(), "{err}");
+    assert!(
+        err.contains("no FMU")
+            && err.contains(&share.join("QuadLegController.fmu").display().to_string()),
+        "{err}"
+    );
+    let packaged = PathBuf::from(RUN)
+        .parent()
+        .unwrap()
+        .parent()
+        .unwrap()
+        .join("fmu/QuadLegController.fmu");
+    std::fs::copy(&packaged, share.join("QuadLegController.fmu")).unwrap();
+    let _plant = plant(&[&leg], &[]);
+    let o = run(&["--duration", "0.2"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    std::fs::remove_dir_all(&prefix).unwrap();
+}
