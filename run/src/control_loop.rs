@@ -13,13 +13,13 @@ use std::time::Duration;
 use quadleg_ipc::scheduling::{monotonic_ns, sleep_until, spin_until};
 use quadleg_msgs::{JointState, state_status};
 
+use crate::cli::MAX_LEGS;
+use crate::cli::{Cli, Wake};
 use crate::error::{FmuError, RunError};
 use crate::faults::Faults;
 use crate::leg::{ControlledLeg, TraceRow, Vrs};
-use crate::runner::MAX_LEGS;
 use crate::stats::Stats;
 use crate::status::{self, StatusLine};
-use crate::{Cli, Wake};
 
 /// One value per leg, indexed as the runner's legs are.
 type PerLeg<T> = [Option<T>; MAX_LEGS];

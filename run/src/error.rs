@@ -11,7 +11,7 @@ use std::path::PathBuf;
 use quadleg_msgs::REALTIME_VERSION;
 use quadleg_msgs::names::{InvalidLegName, LegName};
 
-use crate::runner::MAX_LEGS;
+use crate::cli::MAX_LEGS;
 
 /// Loading a co-simulation FMU, or one of its calls failing.
 #[derive(Debug, thiserror::Error)]

@@ -16,15 +16,13 @@ use quadleg_msgs::names::LegName;
 use quadleg_msgs::{JointState, state_status};
 use serde_json::json;
 
+use crate::cli::{Cli, MAX_LEGS};
 use crate::control_loop::{ControlLoop, Schedule};
 use crate::error::{FmuError, RunError};
 use crate::fmu::{Fmu, Slave};
 use crate::leg::{ControlledLeg, Vrs};
+use crate::start;
 use crate::stats::{LegResult, Stats};
-use crate::{Cli, start};
-
-/// The most legs one runner serves: a quadruped's four.
-pub const MAX_LEGS: usize = 4;
 
 /// How long the runner waits for a plant at start-up.
 const STARTUP: Duration = Duration::from_secs(2);

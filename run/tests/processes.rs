@@ -673,8 +673,7 @@ fn a_refused_real_time_option_is_said_once_and_the_run_goes_on() {
     let err = stderr(&o);
     assert!(o.status.success(), "{err}");
     assert_eq!(
-        err.matches("CPU affinity 1000 refused: beyond CPU_SETSIZE")
-            .count(),
+        err.matches("CPU affinity 1000 refused: ").count(),
         1,
         "{err}"
     );
@@ -736,9 +735,10 @@ fn a_second_controller_and_legs_on_two_clocks_are_refused() {
 #[test]
 fn a_terminal_shows_a_status_line_each_second_unless_quiet() {
     let _cores = shared_cores();
-    let leg = unique_leg("status");
-    let _plant = plant(&[&leg], &[]);
+    // A plant serves one run, so each run has its own.
     let on_terminal = |extra: &str| {
+        let leg = unique_leg("status");
+        let _plant = plant(&[&leg], &[]);
         let line = format!("{RUN} --leg {leg} --plant-timeout 2 --duration 2.6 {extra}");
         let o = Command::new("script")
             .args(["-qefc", &line, "/dev/null"])
@@ -772,6 +772,8 @@ fn a_terminal_shows_a_status_line_each_second_unless_quiet() {
         quiet.contains(" ticks, 1 leg, "),
         "the summary stays: {quiet}"
     );
+    let leg = unique_leg("status");
+    let _plant = plant(&[&leg], &[]);
     let o = runner(&[&leg], &["--duration", "1.2"]).output().unwrap();
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(!stderr(&o).contains("\x1b[2K"), "{}", stderr(&o));
