@@ -36,6 +36,9 @@ pub fn unique_leg(tag: &str) -> String {
 ///
 /// The rest of its stderr is read on a thread as it comes, so a chatty process
 /// never blocks on a full pipe.
+/// Lines a process may log before its ready line.
+pub const MAX_EARLY_LINES: usize = 16;
+
 pub struct Spawned {
     child: Child,
     stderr: Option<std::thread::JoinHandle<String>>,
@@ -43,8 +46,12 @@ pub struct Spawned {
 }
 
 impl Spawned {
-    /// Starts `cmd` with stderr piped and waits for the first line, which must hold
-    /// `ready` (otherwise the process is killed and the line is the error).
+    /// Starts `cmd` with stderr piped and waits for the line that holds `ready`.
+    /// Log lines before it are kept for the error: iceoryx2 warns once when it
+    /// first reads its global config, which a node's start-up does only when it
+    /// cleans up after a dead process (another test's killed one). If the
+    /// process ends, or says [`MAX_EARLY_LINES`] other lines, it is killed and
+    /// what it said is the error.
     pub fn start(mut cmd: Command, ready: &str) -> Result<Self, String> {
         let what = Path::new(cmd.get_program())
             .file_name()
@@ -54,16 +61,21 @@ impl Spawned {
             .spawn()
             .map_err(|e| format!("cannot start {what}: {e}"))?;
         let mut stderr = BufReader::new(child.stderr.take().expect("piped"));
-        let mut line = String::new();
-        let _ = stderr.read_line(&mut line);
-        if !line.contains(ready) {
+        let mut said = String::new();
+        let started = (0..=MAX_EARLY_LINES).any(|_| {
+            let mut line = String::new();
+            let read = stderr.read_line(&mut line).unwrap_or(0);
+            said.push_str(&line);
+            read > 0 && line.contains(ready)
+        });
+        if !started {
             let _ = child.kill();
             let _ = child.wait();
             let mut rest = String::new();
             let _ = stderr.read_to_string(&mut rest);
             return Err(format!(
                 "{what} did not start: {}{}",
-                line.trim(),
+                said.trim(),
                 rest.trim()
             ));
         }

@@ -301,13 +301,22 @@ def unique_leg(tag="t"):
 
 
 class Process:
-    """A process this test started, ready once its first stderr line says `ready`;
-    stopped by its PID."""
+    """A process this test started, ready once a stderr line says `ready`; stopped
+    by its PID. Log lines before it are allowed (iceoryx2 warns when it first reads
+    its global config, which a start-up does when it cleans up after a dead
+    process), as the Rust test kit allows them."""
+
+    MAX_EARLY_LINES = 16
 
     def __init__(self, args, ready):
         self.proc = subprocess.Popen(args, stderr=subprocess.PIPE, text=True)
-        line = self.proc.stderr.readline()
-        assert ready in line, line
+        said = []
+        for _ in range(self.MAX_EARLY_LINES + 1):
+            line = self.proc.stderr.readline()
+            said.append(line)
+            if not line or ready in line:
+                break
+        assert ready in said[-1], "".join(said)
 
     def kill(self, sig):
         self.proc.send_signal(sig)
