@@ -125,9 +125,11 @@ def flags_of(name, sub=None):
 
 
 QUADLEG_SUBCOMMANDS = ("study", "map", "defaults")
-# A command name, not part of a path's middle, a Python module (`-m quadleg`) or
-# an identifier (`quadleg.map`, `quadleg_ipc`).
+# A command name, not part of a path's middle, a Python module (`-m quadleg`), a
+# cargo target or package (`--bin quadleg-run`, `-p quadleg-plant`) or an
+# identifier (`quadleg.map`, `quadleg_ipc`).
 CALL = re.compile(r"(?<![\w.-])(?<!-m )(?:[\w./]*/)?(quadleg(?:-run|-plant|-bridge)?)(?=\s|$)")
+CARGO_NAMES = ("--bin ", "-p ", "--package ")
 
 
 def calls(code):
@@ -135,6 +137,14 @@ def calls(code):
     its arguments end at a pipe, `&&`, `;` or a comment."""
     for m in CALL.finditer(code):
         rest = re.split(r"\s(?:\||&&|;|#)\s?|\s{2,}#", code[m.end():])[0].split()
+        before = code[: m.start()]
+        if before.endswith(CARGO_NAMES):
+            # A cargo target or package: a call only when `cargo run` runs it with
+            # arguments after `--` (`cargo run --bin quadleg -- study`); after
+            # `cargo test -p X --` they are the test harness's.
+            command = re.split(r"&&|;|\|", before)[-1]
+            if "cargo run" not in command or rest[:1] != ["--"]:
+                continue
         if rest[:1] == ["--"]:
             rest = rest[1:]
         sub = None
@@ -164,3 +174,6 @@ def test_the_scan_finds_what_it_should():
     assert list(calls("cargo run --release --bin quadleg -- study --out x  # writes")) == [("quadleg", "study", ["--out"])]
     assert list(calls("python -m quadleg map s.toml --report")) == []
     assert list(calls("quadleg.map(x)")) == []
+    assert list(calls("cargo build --release --bin quadleg-plant --bin quadleg-run && cargo xtask fmu")) == []
+    assert list(calls("cargo bench -p quadleg-plant --bench ipc_roundtrip")) == []
+    assert list(calls("cargo test -p quadleg-bridge -- --nocapture")) == []
