@@ -13,16 +13,12 @@ use std::time::Duration;
 use quadleg_ipc::scheduling::{monotonic_ns, sleep_until, spin_until};
 use quadleg_msgs::{JointState, state_status};
 
-use crate::cli::MAX_LEGS;
 use crate::cli::{Cli, Wake};
 use crate::error::{FmuError, RunError};
 use crate::faults::Faults;
 use crate::leg::{ControlledLeg, TraceRow, Vrs};
 use crate::stats::Stats;
 use crate::status::{self, StatusLine};
-
-/// One value per leg, indexed as the runner's legs are.
-type PerLeg<T> = [Option<T>; MAX_LEGS];
 
 /// What the loop keeps fixed for a run, checked once before the first period.
 pub struct Schedule {
@@ -80,10 +76,6 @@ pub struct ControlLoop<'l, 'a> {
     traced: bool,
     /// The start of the period the loop waits for next, ns (CLOCK_MONOTONIC).
     next_start: u64,
-    /// When each leg's plant last sent a state.
-    last_fresh: Vec<u64>,
-    /// The legs that reached their last period.
-    done: Vec<bool>,
     /// This period's doSteps, all legs: recorded with the tick it belongs to.
     compute_ns: u64,
     /// The line a terminal shows, if it is wanted.
@@ -102,14 +94,16 @@ impl<'l, 'a> ControlLoop<'l, 'a> {
         stats: &'l mut Stats,
     ) -> Self {
         let traced = cli.trace.is_some();
+        let now = monotonic_ns();
         for leg in legs.iter_mut() {
             // Room for a few minutes up front; a longer trace grows as it goes.
             if traced {
                 leg.trace
                     .reserve((schedule.last_k as usize + 2).min(1 << 18));
             }
+            leg.last_fresh = now;
+            leg.done = false;
         }
-        let n = legs.len();
         Self {
             next_start: first_start_ns + schedule.period_ns,
             legs,
@@ -118,8 +112,6 @@ impl<'l, 'a> ControlLoop<'l, 'a> {
             faults: &cli.faults,
             stats,
             traced,
-            last_fresh: vec![monotonic_ns(); n],
-            done: vec![false; n],
             compute_ns: 0,
             status: status::wanted(cli.quiet).then(|| StatusLine::new(monotonic_ns())),
             first_misses: None,
@@ -128,14 +120,14 @@ impl<'l, 'a> ControlLoop<'l, 'a> {
 
     /// Runs until every leg reached its last period, or `stop` is set.
     pub fn run(&mut self, stop: &AtomicBool) -> Result<(), RunError> {
-        while !stop.load(Ordering::Relaxed) && !self.done.iter().all(|d| *d) {
+        while !stop.load(Ordering::Relaxed) && !self.legs.iter().all(|l| l.done) {
             let woke = self.wait();
-            let states = self.read(woke)?;
-            let commands = self.update(&states)?;
-            self.write(&states, &commands)?;
-            self.publish(&states);
-            self.advance(&states);
-            self.show(&states);
+            self.read(woke)?;
+            self.update()?;
+            self.write()?;
+            self.publish();
+            self.advance();
+            self.show();
             self.check_plants()?;
         }
         if let Some(line) = &mut self.status {
@@ -145,21 +137,19 @@ impl<'l, 'a> ControlLoop<'l, 'a> {
     }
 
     /// The status line, when a second has passed since it was last drawn.
-    fn show(&mut self, states: &PerLeg<JointState>) {
-        let Some(first) = states.iter().flatten().next() else {
+    fn show(&mut self) {
+        let states = || self.legs.iter().filter_map(|l| l.state.as_ref());
+        let Some(first) = states().next() else {
             return;
         };
-        let misses: u64 = states.iter().flatten().map(|s| s.misses).sum();
+        let misses: u64 = states().map(|s| s.misses).sum();
         let since = misses.saturating_sub(*self.first_misses.get_or_insert(misses));
         let (ticks, worst) = (self.stats.ticks, self.stats.wake.max_us());
-        let plant = states
-            .iter()
-            .flatten()
-            .map(|s| s.status)
-            .fold(0, |a, b| a | b);
+        let plant = states().map(|s| s.status).fold(0, |a, b| a | b);
+        let t = first.t;
         if let Some(line) = &mut self.status {
             line.update(monotonic_ns(), || {
-                status::line(first.t, ticks, since, worst, status::plant_state(plant))
+                status::line(t, ticks, since, worst, status::plant_state(plant))
             });
         }
     }
@@ -190,11 +180,12 @@ impl<'l, 'a> ControlLoop<'l, 'a> {
     /// Each running leg's state for this period, taken as soon as it is there
     /// (sleeping, or spinning with `--spin-us`, in short steps), or none for a
     /// leg whose plant did not send it before the deadline.
-    fn read(&mut self, woke: u64) -> Result<PerLeg<JointState>, RunError> {
+    fn read(&mut self, woke: u64) -> Result<(), RunError> {
         let give_up = self.next_start + self.schedule.deadline_ns;
-        let mut states = [None; MAX_LEGS];
         for (i, leg) in self.legs.iter_mut().enumerate() {
-            if self.done[i] {
+            leg.state = None;
+            leg.command = None;
+            if leg.done {
                 continue;
             }
             let state = loop {
@@ -212,7 +203,7 @@ impl<'l, 'a> ControlLoop<'l, 'a> {
                 }
             };
             let Some(state) = state else { continue };
-            self.last_fresh[i] = monotonic_ns();
+            leg.last_fresh = monotonic_ns();
             if self.schedule.wake == Wake::Event && i == 0 {
                 self.stats.wake.record(woke.saturating_sub(state.stamp_ns));
             }
@@ -225,48 +216,43 @@ impl<'l, 'a> ControlLoop<'l, 'a> {
                     t: state.t,
                 });
             }
-            states[i] = Some(state);
+            leg.state = Some(state);
         }
-        Ok(states)
+        Ok(())
     }
 
     /// Each leg's torque for the state it read: one doStep of its FMU.
-    fn update(&mut self, states: &PerLeg<JointState>) -> Result<PerLeg<[f64; 3]>, RunError> {
-        let mut commands = [None; MAX_LEGS];
+    fn update(&mut self) -> Result<(), RunError> {
         let mut compute = 0;
-        for ((leg, state), command) in self.legs.iter_mut().zip(states).zip(&mut commands) {
-            let Some(state) = state else { continue };
+        for leg in self.legs.iter_mut() {
+            let Some(state) = leg.state else { continue };
             let began = monotonic_ns();
             let corrupt = self.faults.nan_at(state.k);
-            let tau = command_for(leg, self.vrs, state, self.schedule.period, corrupt)?;
+            let tau = command_for(leg, self.vrs, &state, self.schedule.period, corrupt)?;
             compute += monotonic_ns() - began;
             if self.traced {
-                leg.trace.push(TraceRow { state: *state, tau });
+                leg.trace.push(TraceRow { state, tau });
             }
-            *command = Some(tau);
+            leg.command = Some(tau);
         }
         self.compute_ns = compute;
-        Ok(commands)
+        Ok(())
     }
 
     /// Sends each leg's command; a leg at its last period gets the safe command
     /// instead, and is done.
-    fn write(
-        &mut self,
-        states: &PerLeg<JointState>,
-        commands: &PerLeg<[f64; 3]>,
-    ) -> Result<(), RunError> {
-        for (i, leg) in self.legs.iter().enumerate() {
-            let (Some(state), Some(tau)) = (&states[i], commands[i]) else {
+    fn write(&mut self) -> Result<(), RunError> {
+        for leg in self.legs.iter_mut() {
+            let (Some(state), Some(tau)) = (leg.state, leg.command) else {
                 continue;
             };
             if state.k >= self.schedule.last_k {
-                self.done[i] = true;
+                leg.done = true;
                 leg.send_safe();
                 continue;
             }
             self.faults.delay(state.k);
-            let sent = leg.send(state, tau, 0)?;
+            let sent = leg.send(&state, tau, 0)?;
             self.stats
                 .command
                 .record(sent.saturating_sub(state.stamp_ns));
@@ -278,18 +264,18 @@ impl<'l, 'a> ControlLoop<'l, 'a> {
     }
 
     /// Telemetry, once every leg's command is out.
-    fn publish(&mut self, states: &PerLeg<JointState>) {
-        for (leg, state) in self.legs.iter_mut().zip(states) {
-            if let Some(state) = state {
-                leg.publish_telemetry(self.vrs, state);
+    fn publish(&mut self) {
+        for leg in self.legs.iter_mut() {
+            if let Some(state) = leg.state {
+                leg.publish_telemetry(self.vrs, &state);
             }
         }
     }
 
     /// The next period: one after the period the states were read for, or one
     /// after the awaited one when no plant sent a state.
-    fn advance(&mut self, states: &PerLeg<JointState>) {
-        match states.iter().flatten().next() {
+    fn advance(&mut self) {
+        match self.legs.iter().find_map(|l| l.state) {
             Some(s) => {
                 self.stats.compute.record(self.compute_ns);
                 self.stats.ticks += 1;
@@ -302,12 +288,13 @@ impl<'l, 'a> ControlLoop<'l, 'a> {
     /// Every leg's plant must keep sending, not just one of them.
     fn check_plants(&self) -> Result<(), RunError> {
         let now = monotonic_ns();
-        let stalled = (0..self.legs.len()).find(|&i| {
-            !self.done[i] && now.saturating_sub(self.last_fresh[i]) > self.schedule.timeout_ns
-        });
+        let stalled = self
+            .legs
+            .iter()
+            .find(|l| !l.done && now.saturating_sub(l.last_fresh) > self.schedule.timeout_ns);
         match stalled {
-            Some(i) => Err(RunError::PlantStalled {
-                leg: self.legs[i].name.clone(),
+            Some(l) => Err(RunError::PlantStalled {
+                leg: l.name.clone(),
                 timeout_s: self.schedule.timeout_s,
             }),
             None => Ok(()),

@@ -83,6 +83,14 @@ pub struct ControlledLeg<'a> {
     controller: u32,
     /// Telemetry samples that failed to publish.
     pub telemetry_failures: u64,
+    /// This period's state, read by the loop, or none if the plant sent none in time.
+    pub state: Option<JointState>,
+    /// This period's torque, from one doStep on `state`.
+    pub command: Option<[f64; 3]>,
+    /// When the plant last sent a state, ns (CLOCK_MONOTONIC).
+    pub last_fresh: u64,
+    /// The leg reached its last period and got the safe command.
+    pub done: bool,
 }
 
 impl<'a> ControlledLeg<'a> {
@@ -137,6 +145,10 @@ impl<'a> ControlledLeg<'a> {
             first: None,
             stepped: None,
             trace: Vec::new(),
+            state: None,
+            command: None,
+            last_fresh: 0,
+            done: false,
             telemetry,
             controller,
             telemetry_failures: 0,
