@@ -48,6 +48,16 @@ fn map_scenario(controllers: &str, directions: &str) -> String {
     )
 }
 
+/// `s.toml` and `m.toml` in `dir`: a small study and a small map, TJ only.
+fn small_scenarios(dir: &Path) {
+    fs::write(dir.join("s.toml"), study_scenario(r#"["TJ"]"#)).unwrap();
+    fs::write(
+        dir.join("m.toml"),
+        map_scenario(r#"["TJ"]"#, "[[5.0, 1.0, -3.0]]"),
+    )
+    .unwrap();
+}
+
 /// The output in `out` is whole: its manifest's every file is there with its
 /// size, every entry link resolves, and nothing half-written is visible.
 fn whole(out: &Path, command: &str) -> Manifest {
@@ -74,12 +84,7 @@ fn controllers_of_study(out: &Path) -> serde_json::Value {
 #[test]
 fn with_the_default_paths_the_study_and_the_map_keep_each_other() {
     let dir = temp_dir("defaults");
-    fs::write(dir.join("s.toml"), study_scenario(r#"["TJ"]"#)).unwrap();
-    fs::write(
-        dir.join("m.toml"),
-        map_scenario(r#"["TJ"]"#, "[[5.0, 1.0, -3.0]]"),
-    )
-    .unwrap();
+    small_scenarios(&dir);
     let map = || quadleg(&dir, &["map", "--quiet", "--scenario", "m.toml"]);
     let study = || quadleg(&dir, &["study", "--quiet", "--scenario", "s.toml"]);
     ok(&mut map());
@@ -118,12 +123,7 @@ fn with_the_default_paths_the_study_and_the_map_keep_each_other() {
 #[test]
 fn an_out_that_is_a_file_is_refused_and_untouched() {
     let dir = temp_dir("out-file");
-    fs::write(dir.join("s.toml"), study_scenario(r#"["TJ"]"#)).unwrap();
-    fs::write(
-        dir.join("m.toml"),
-        map_scenario(r#"["TJ"]"#, "[[5.0, 1.0, -3.0]]"),
-    )
-    .unwrap();
+    small_scenarios(&dir);
     fs::write(dir.join("notes"), "my notes").unwrap();
     for args in [
         ["study", "--scenario", "s.toml", "--out", "notes"],
@@ -141,12 +141,7 @@ fn an_out_that_is_a_file_is_refused_and_untouched() {
 #[test]
 fn another_commands_output_is_in_the_way_and_named() {
     let dir = temp_dir("in-the-way");
-    fs::write(dir.join("s.toml"), study_scenario(r#"["TJ"]"#)).unwrap();
-    fs::write(
-        dir.join("m.toml"),
-        map_scenario(r#"["TJ"]"#, "[[5.0, 1.0, -3.0]]"),
-    )
-    .unwrap();
+    small_scenarios(&dir);
     ok(&mut quadleg(
         &dir,
         &["study", "--quiet", "--scenario", "s.toml", "--out", "out"],

@@ -435,10 +435,7 @@ fn spread_axis(plot: &Plot) -> YAxis {
     let Plot::Lines(series) = plot else {
         return YAxis::Fit;
     };
-    let ys = || series.iter().flat_map(|s| s.points.iter().map(|p| p.1));
-    let (lo, hi) = ys().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-        (lo.min(v), hi.max(v))
-    });
+    let (lo, hi) = span(series.iter().flat_map(|s| s.points.iter()));
     if lo > 0.0 && hi / lo > LOG_RATIO {
         YAxis::Log
     } else {

@@ -9,8 +9,8 @@
 use std::path::Path as FsPath;
 use std::sync::Once;
 
-use plotters::coord::Shift;
 use plotters::coord::ranged1d::{AsRangedCoord, Ranged, ValueFormatter};
+use plotters::coord::{CoordTranslate, Shift};
 use plotters::element::MultiLineText;
 use plotters::prelude::*;
 use plotters::style::colors::colormaps::ViridisRGB;
@@ -207,14 +207,9 @@ fn to_scale<DB: DrawingBackend>(
     (x0, x1): Range,
     (y0, y1): Range,
 ) -> Result<(Range, Range), String> {
-    let (w, h) = area.dim_in_pixel();
-    let (_, text_h) = area
-        .estimate_text_size(title, &TITLE_FONT.into_text_style(area))
-        .map_err(err)?;
-    // plotters puts the caption in min(h/2, 5) pixels of padding above and below.
-    let caption = text_h + 2 * (text_h / 2).min(5);
-    let width = w.saturating_sub(2 * MARGIN + Y_LABELS).max(1) as f64;
-    let height = h.saturating_sub(2 * MARGIN + X_LABELS + caption).max(1) as f64;
+    let plot = plot_rect(area, title)?;
+    let width = (plot.x1 - plot.x0).max(1) as f64;
+    let height = (plot.y1 - plot.y0).max(1) as f64;
     let per_pixel = ((x1 - x0) / width).max((y1 - y0) / height);
     let widen = |lo: f64, hi: f64, pixels: f64| {
         let mid = 0.5 * (lo + hi);
@@ -288,20 +283,19 @@ fn draw_panel<DB: DrawingBackend>(
             if matches!(panel.plot, Plot::Scene(_)) {
                 (x, y) = to_scale(area, &panel.title, x, y)?;
             }
-            let y = room_for_legend(area, panel, series, x, y, log)?;
+            let (y, legend) = room_for_legend(area, panel, series, x, y, log)?;
+            let lines = Lines {
+                panel,
+                series,
+                legend,
+                x,
+                y,
+                log,
+            };
             if log {
-                draw_lines(
-                    builder,
-                    panel,
-                    series,
-                    &mut layout,
-                    x,
-                    (y.0..y.1).log_scale(),
-                    y,
-                    true,
-                )?;
+                lines.draw(builder, (y.0..y.1).log_scale(), &mut layout)?;
             } else {
-                draw_lines(builder, panel, series, &mut layout, x, y.0..y.1, y, false)?;
+                lines.draw(builder, y.0..y.1, &mut layout)?;
             }
         }
         Plot::Heatmap { x, y, values, line } => {
@@ -353,9 +347,10 @@ fn pixel(
     )
 }
 
-/// The y range with room for the legend: as given when a corner or side of the
-/// plot is clear of every series, else raised at the top (a tenth of the range
-/// at a time, up to doubling it) until one is. Unnamed series need no legend.
+/// The y range with room for the legend, and the legend's size: the range as
+/// given when a corner or side of the plot is clear of every series, else raised
+/// at the top (a tenth of the range at a time, up to doubling it) until one is.
+/// Unnamed series need no legend.
 fn room_for_legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     panel: &Panel,
@@ -363,14 +358,14 @@ fn room_for_legend<DB: DrawingBackend>(
     x: Range,
     y: Range,
     log: bool,
-) -> DrawResult<Range> {
+) -> DrawResult<(Range, Option<(i32, i32)>)> {
     let names: Vec<&str> = series
         .iter()
         .map(|s| s.name.as_str())
         .filter(|n| !n.is_empty())
         .collect();
     if names.is_empty() {
-        return Ok(y);
+        return Ok((y, None));
     }
     let size = legend_size(&names)?;
     let plot = plot_rect(area, &panel.title)?;
@@ -394,7 +389,7 @@ fn room_for_legend<DB: DrawingBackend>(
             })
             .collect();
         if free_spot(&plot, size, &points).is_some() {
-            return Ok(raised);
+            return Ok((raised, Some(size)));
         }
     }
     Err(format!(
@@ -413,103 +408,125 @@ impl YAxis {
     }
 }
 
-/// Draws `series` on `y_spec` (linear or log, over `y`), then the legend where
-/// it covers none of them ([`room_for_legend`] made sure there is such a spot).
-#[allow(clippy::too_many_arguments)]
-fn draw_lines<DB: DrawingBackend, Y: AsRangedCoord<Value = f64>>(
-    mut builder: ChartBuilder<'_, '_, DB>,
-    panel: &Panel,
-    series: &[Series],
-    layout: &mut PanelLayout,
+/// A panel of lines, laid out: its x and y ranges, whether y is log10, and the
+/// legend's size when it has one ([`room_for_legend`] made sure it fits).
+struct Lines<'p> {
+    panel: &'p Panel,
+    series: &'p [Series],
+    legend: Option<(i32, i32)>,
     x: Range,
-    y_spec: Y,
     y: Range,
     log: bool,
-) -> DrawResult
-where
-    Y::CoordDescType: Ranged<ValueType = f64> + ValueFormatter<f64>,
-{
-    let clip = panel.y_axis.clipper();
-    let names: Vec<&str> = series
-        .iter()
-        .map(|s| s.name.as_str())
-        .filter(|n| !n.is_empty())
-        .collect();
-    let mut chart = builder.build_cartesian_2d(x.0..x.1, y_spec).map_err(err)?;
-    let whole = |v: &f64| {
-        if (v - v.round()).abs() < 1e-9 {
-            format!("{}", v.round())
-        } else {
-            String::new()
-        }
-    };
-    let x_label = |v: &f64| {
-        if panel.x_whole { whole(v) } else { tick(*v, x) }
-    };
-    let x_ticks = if panel.x_whole {
-        2 * (x.1 - x.0).ceil() as usize + 1
-    } else {
-        10
-    };
-    chart
-        .configure_mesh()
-        .x_labels(x_ticks)
-        .x_desc(&panel.x_label)
-        .y_desc(&panel.y_label)
-        .label_style(LABEL_FONT)
-        .x_label_formatter(&x_label)
-        .y_label_formatter(&|v| if log { log_tick(*v) } else { tick(*v, y) })
-        .draw()
-        .map_err(err)?;
-    layout.plot = Rect::of(chart.plotting_area().get_pixel_range());
-    for s in series {
-        let pts: Vec<(f64, f64)> = s.points.iter().map(|&(px, py)| (px, clip(py))).collect();
-        let pixels: Vec<(i32, i32)> = pts.iter().map(|p| chart.backend_coord(p)).collect();
-        layout.points.extend(trace(&pixels));
-        let color = s.color;
-        let stroke = color.stroke_width(2);
-        let anno = match s.style {
-            Style::Dashed => chart
-                .draw_series(DashedLineSeries::new(pts.iter().copied(), 8, 5, stroke))
-                .map_err(err)?,
-            Style::Line => chart
-                .draw_series(LineSeries::new(pts.iter().copied(), stroke))
-                .map_err(err)?,
-            Style::LineWithMarkers => {
-                chart
-                    .draw_series(pts.iter().map(|&p| Circle::new(p, 4, color.filled())))
-                    .map_err(err)?;
-                chart
-                    .draw_series(LineSeries::new(pts.iter().copied(), stroke))
-                    .map_err(err)?
+}
+
+impl Lines<'_> {
+    /// Draws the series on `y_spec` (the linear or log axis over `y`), then the
+    /// legend where it covers none of them.
+    fn draw<DB: DrawingBackend, Y: AsRangedCoord<Value = f64>>(
+        &self,
+        mut builder: ChartBuilder<'_, '_, DB>,
+        y_spec: Y,
+        layout: &mut PanelLayout,
+    ) -> DrawResult
+    where
+        Y::CoordDescType: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    {
+        let Lines {
+            panel,
+            series,
+            legend,
+            x,
+            y,
+            log,
+        } = *self;
+        let clip = panel.y_axis.clipper();
+        let mut chart = builder.build_cartesian_2d(x.0..x.1, y_spec).map_err(err)?;
+        let whole = |v: &f64| {
+            if (v - v.round()).abs() < 1e-9 {
+                format!("{}", v.round())
+            } else {
+                String::new()
             }
         };
-        // An unnamed series (one of several drawings of the leg) has no legend entry.
-        if !s.name.is_empty() {
-            let style = s.style;
-            // The sample is drawn like its series: two strokes that meet for a
-            // solid line and leave a gap for a dashed one, and a marker where
-            // the series has markers (an invisible one elsewhere, so that every
-            // sample is one type).
-            let gap = if style == Style::Dashed { 5 } else { 0 };
-            let marker = if style == Style::LineWithMarkers {
-                color.filled()
-            } else {
-                color.mix(0.0).filled()
+        let x_label = |v: &f64| {
+            if panel.x_whole { whole(v) } else { tick(*v, x) }
+        };
+        let x_ticks = if panel.x_whole {
+            2 * (x.1 - x.0).ceil() as usize + 1
+        } else {
+            10
+        };
+        chart
+            .configure_mesh()
+            .x_labels(x_ticks)
+            .x_desc(&panel.x_label)
+            .y_desc(&panel.y_label)
+            .label_style(LABEL_FONT)
+            .x_label_formatter(&x_label)
+            .y_label_formatter(&|v| if log { log_tick(*v) } else { tick(*v, y) })
+            .draw()
+            .map_err(err)?;
+        layout.plot = Rect::of(chart.plotting_area().get_pixel_range());
+        for s in series {
+            let pts: Vec<(f64, f64)> = s.points.iter().map(|&(px, py)| (px, clip(py))).collect();
+            let pixels: Vec<(i32, i32)> = pts.iter().map(|p| chart.backend_coord(p)).collect();
+            layout.points.extend(trace(&pixels));
+            let color = s.color;
+            let stroke = color.stroke_width(2);
+            let anno = match s.style {
+                Style::Dashed => chart
+                    .draw_series(DashedLineSeries::new(pts.iter().copied(), 8, 5, stroke))
+                    .map_err(err)?,
+                Style::Line => chart
+                    .draw_series(LineSeries::new(pts.iter().copied(), stroke))
+                    .map_err(err)?,
+                Style::LineWithMarkers => {
+                    chart
+                        .draw_series(pts.iter().map(|&p| Circle::new(p, 4, color.filled())))
+                        .map_err(err)?;
+                    chart
+                        .draw_series(LineSeries::new(pts.iter().copied(), stroke))
+                        .map_err(err)?
+                }
             };
-            anno.label(&s.name).legend(move |p| {
-                EmptyElement::at(p)
-                    + PathElement::new(vec![(0, 0), (8, 0)], stroke)
-                    + PathElement::new(vec![(8 + gap, 0), (21, 0)], stroke)
-                    + Circle::new((10, 0), 4, marker)
-            });
+            // An unnamed series (one of several drawings of the leg) has no legend entry.
+            if !s.name.is_empty() {
+                let style = s.style;
+                // The sample is drawn like its series: two strokes that meet for a
+                // solid line and leave a gap for a dashed one, and a marker where
+                // the series has markers (an invisible one elsewhere, so that every
+                // sample is one type).
+                let gap = if style == Style::Dashed { 5 } else { 0 };
+                let marker = if style == Style::LineWithMarkers {
+                    color.filled()
+                } else {
+                    color.mix(0.0).filled()
+                };
+                anno.label(&s.name).legend(move |p| {
+                    EmptyElement::at(p)
+                        + PathElement::new(vec![(0, 0), (8, 0)], stroke)
+                        + PathElement::new(vec![(8 + gap, 0), (21, 0)], stroke)
+                        + Circle::new((10, 0), 4, marker)
+                });
+            }
+        }
+        match legend {
+            Some(size) => draw_legend(&mut chart, layout, size, &panel.title),
+            None => Ok(()),
         }
     }
-    if names.is_empty() {
-        return Ok(());
-    }
-    let spot = free_spot(&layout.plot, legend_size(&names)?, &layout.points)
-        .ok_or_else(|| format!("{}: no room for the legend clear of the data", panel.title))?;
+}
+
+/// The legend, of `size`, at the first spot of the plot clear of every point the
+/// layout holds.
+fn draw_legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    layout: &mut PanelLayout,
+    size: (i32, i32),
+    title: &str,
+) -> DrawResult {
+    let spot = free_spot(&layout.plot, size, &layout.points)
+        .ok_or_else(|| format!("{title}: no room for the legend clear of the data"))?;
     layout.legend = Some(spot);
     chart
         .configure_series_labels()
@@ -523,8 +540,7 @@ where
         .background_style(WHITE.mix(0.9))
         .border_style(BLACK)
         .draw()
-        .map_err(err)?;
-    Ok(())
+        .map_err(err)
 }
 
 fn draw_bars<DB: DrawingBackend>(
@@ -540,8 +556,8 @@ fn draw_bars<DB: DrawingBackend>(
     let size = legend_size(&names)?;
     let (_, top) = bounds(groups.iter().flat_map(|g| g.2.iter().copied()).chain([0.0]));
     // Leave the legend's height above the tallest bar.
-    let (_, h) = area.dim_in_pixel();
-    let plot_h = h.saturating_sub(2 * MARGIN + X_LABELS + 40).max(1) as f64;
+    let plot = plot_rect(area, &panel.title)?;
+    let plot_h = (plot.y1 - plot.y0).max(1) as f64;
     let y1 = top * (1.0 + (size.1 as f64 + 12.0) / plot_h);
     let mut chart = builder
         .build_cartesian_2d(-0.5..n - 0.5, 0.0..y1)
@@ -584,23 +600,7 @@ fn draw_bars<DB: DrawingBackend>(
             .label(name)
             .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 15, y + 5)], color.filled()));
     }
-    let spot = free_spot(&layout.plot, size, &layout.points)
-        .ok_or_else(|| format!("{}: no room for the legend clear of the bars", panel.title))?;
-    layout.legend = Some(spot);
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::Coordinate(
-            spot.x0 - layout.plot.x0,
-            spot.y0 - layout.plot.y0,
-        ))
-        .margin(LEGEND_MARGIN)
-        .legend_area_size(LEGEND_SAMPLE)
-        .label_font(LABEL_FONT)
-        .background_style(WHITE.mix(0.9))
-        .border_style(BLACK)
-        .draw()
-        .map_err(err)?;
-    Ok(())
+    draw_legend(&mut chart, layout, size, &panel.title)
 }
 
 /// Cell edges: half-way between neighbours, and the data's own first and last
