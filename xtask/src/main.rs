@@ -189,8 +189,8 @@ const DOCUMENTED_BUILDS: [&[&str]; 7] = [
 /// order, compiles no dependency: two that resolved different features would
 /// rebuild each other's (zenoh's stack took 6 minutes).
 fn no_rebuilds() -> Result {
-    // Most ran in the tests; this makes sure that each has.
-    for args in DOCUMENTED_BUILDS {
+    // The tests ran `cargo xtask fmu` and `cargo test`; this runs the builds too.
+    for args in DOCUMENTED_BUILDS.iter().filter(|a| a[0] == "build") {
         cargo_log(args)?;
     }
     // Every pair in both orders: A then B in the forward pass, B then A in the reverse.
