@@ -9,8 +9,8 @@ use std::process::Command;
 
 use quadleg_fmi::Platform;
 
-use crate::cross;
 use crate::{Result, cargo, debian, refresh, run, target_dir};
+use crate::{cross, licenses, release};
 
 /// The most a shipped FMU library may weigh, per platform: Windows DLLs carry
 /// the standard library's Windows code and come out larger.
@@ -27,6 +27,8 @@ pub struct Spec {
     pub identifier: &'static str,
     /// The cdylib's crate name: cargo writes `lib<name>.so` or `<name>.dll`.
     pub library: &'static str,
+    /// Its package, whose third-party licences the archive carries.
+    pub package: &'static str,
     /// The binary of `quadleg-gen` that writes `modelDescription.xml`,
     /// `documentation/index.html` and any other generated file into `--out DIR`.
     pub generator: &'static str,
@@ -44,6 +46,7 @@ pub const FMUS: [Spec; 2] = [
     Spec {
         identifier: "QuadLegController",
         library: "quadleg",
+        package: "quadleg-fmu",
         generator: "quadleg-fmu-files",
         tracked_description: "modelDescription/modelDescription.xml",
         tracked: &[("parameters.md", "docs/parameters.md")],
@@ -51,6 +54,7 @@ pub const FMUS: [Spec; 2] = [
     Spec {
         identifier: "QuadLegPlant",
         library: "quadleg_plant_fmu",
+        package: "quadleg-plant-fmu",
         generator: "quadleg-plant-fmu-files",
         tracked_description: "modelDescription/QuadLegPlant.xml",
         tracked: &[],
@@ -86,6 +90,11 @@ impl Built {
         for (platform, library) in &self.libraries {
             entries.push((platform.binary(fmi, self.spec.identifier), read(library)?));
         }
+        // FMI 3.0's place for licences (§2.5.1); FMI 2.0 leaves documentation/ free.
+        entries.extend(licenses::entries(
+            "documentation/licenses/",
+            &[self.spec.package],
+        )?);
         Ok(entries)
     }
 }
@@ -168,7 +177,7 @@ fn build_libraries(platform: Platform) -> Result<Vec<PathBuf>> {
 }
 
 /// Each platform's binutils strip.
-fn strip_for(platform: Platform) -> Result<&'static str> {
+pub fn strip_for(platform: Platform) -> Result<&'static str> {
     let (strip, package) = match platform {
         Platform::X86_64Linux => ("strip", "binutils"),
         Platform::Aarch64Linux => ("aarch64-linux-gnu-strip", "binutils-aarch64-linux-gnu"),
@@ -241,8 +250,10 @@ pub fn zip(out: &Path, entries: &[(String, Vec<u8>)]) -> Result {
 /// A zip archive of `entries`, in memory: an FMU inside an SSP.
 pub fn zip_bytes(entries: &[(String, Vec<u8>)]) -> Result<Vec<u8>> {
     let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
+    // Every entry carries the commit's time, so one commit gives one archive.
     let options = zip::write::SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated);
+        .compression_method(zip::CompressionMethod::Deflated)
+        .last_modified_time(release::zip_time(release::source_time()));
     for (name, bytes) in entries {
         zip.start_file(name.as_str(), options)
             .map_err(|e| e.to_string())?;

@@ -466,6 +466,10 @@ pub fn write(root: &Path, built: &[Built]) -> Result {
             zip_bytes(&b.entries(2, b.integer_description.as_bytes())?)?,
         ));
     }
+    entries.extend(crate::licenses::entries(
+        "documentation/licenses/",
+        &[controller.spec.package, plant.spec.package],
+    )?);
     let out = target_dir(root).join("fmu").join(format!("{NAME}.ssp"));
     zip(&out, &entries)?;
     eprintln!("xtask: wrote {}", out.display());
