@@ -28,7 +28,7 @@ pub enum Wake {
 )]
 pub struct Cli {
     /// A leg to control; repeat for up to 4 (one loop, one clock: the first leg's plant).
-    #[arg(long = "leg", required = true)]
+    #[arg(long = "leg", required_unless_present = "check")]
     pub legs: Vec<String>,
     /// The controller FMU [default: the first QuadLegController.fmu found in
     /// <prefix>/share/quadleg/ beside this binary's bin/, target/fmu/ beside its
@@ -66,6 +66,11 @@ pub struct Cli {
     /// (periods, misses, the worst wake-up, the plant's state).
     #[arg(long)]
     pub quiet: bool,
+    /// Check this machine's real-time prerequisites for these settings (limits,
+    /// CPU, isolation, timer slack, clock source, the FMU's platform), print each
+    /// with what to change, and exit non-zero when one they need is missing.
+    #[arg(long)]
+    pub check: bool,
     /// Fault injection for the runner's tests (none in the shipped binary).
     #[command(flatten)]
     pub faults: faults::Faults,

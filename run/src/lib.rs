@@ -4,6 +4,7 @@
 //! hardware driver speaking protocol 2 of `docs/ipc.md`). It is the hardware
 //! interface, as a ros2_control controller manager is.
 
+pub mod check;
 pub mod cli;
 pub mod control_loop;
 pub mod error;

@@ -10,6 +10,13 @@ use quadleg_run::{Cli, runner};
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if cli.check {
+        return if quadleg_run::check::report(&cli) {
+            ExitCode::SUCCESS
+        } else {
+            ExitCode::FAILURE
+        };
+    }
     let stop = Arc::new(AtomicBool::new(false));
     for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
         // The first signal stops the run cleanly; a second one exits at once.

@@ -1,0 +1,436 @@
+//! `quadleg-run --check`: the machine's real-time prerequisites, each with what
+//! was found and what to change (docs/deploy.md). A prerequisite the requested
+//! settings need (`--rt-priority` needs the rtprio and memlock limits, `--cpu` an
+//! online CPU, every run its FMU's binary for this platform) makes the check
+//! fail; the others (isolation, the clock source, the governor, RT throttling)
+//! are advice, since a run works without them, only with later wake-ups.
+
+use std::fmt;
+use std::fs;
+
+use quadleg_fmi::Platform;
+
+use crate::cli::Cli;
+use crate::locate;
+
+/// One prerequisite, as found on this machine.
+#[derive(Debug)]
+pub struct Finding {
+    pub name: &'static str,
+    pub verdict: Verdict,
+    /// What was found.
+    pub found: String,
+    /// What to change, when the verdict is not Ok.
+    pub fix: String,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Verdict {
+    Ok,
+    /// Not met, and the requested settings need it: the check fails.
+    Missing,
+    /// Not met; the run works, with later wake-ups or more misses.
+    Advice,
+}
+
+impl fmt::Display for Finding {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let tag = match self.verdict {
+            Verdict::Ok => "ok     ",
+            Verdict::Missing => "MISSING",
+            Verdict::Advice => "advice ",
+        };
+        write!(f, "{tag} {:<16} {}", self.name, self.found)?;
+        if self.verdict != Verdict::Ok {
+            write!(f, "\n{:25}→ {}", "", self.fix)?;
+        }
+        Ok(())
+    }
+}
+
+/// What this machine offers, read once: the inputs of [`judge`].
+#[derive(Debug, Default)]
+pub struct Machine {
+    /// RLIMIT_RTPRIO's soft limit (None: unlimited).
+    pub rtprio: Option<u64>,
+    /// RLIMIT_MEMLOCK's soft limit, bytes (None: unlimited).
+    pub memlock: Option<u64>,
+    pub cap_sys_nice: bool,
+    pub cap_ipc_lock: bool,
+    /// /sys/devices/system/cpu/online and …/isolated, as CPU numbers.
+    pub online: Vec<usize>,
+    pub isolated: Vec<usize>,
+    pub clocksource: Option<String>,
+    /// scaling_governor of the requested CPU, when cpufreq exposes one.
+    pub governor: Option<String>,
+    /// /proc/sys/kernel/sched_rt_runtime_us and sched_rt_period_us.
+    pub rt_runtime_us: Option<i64>,
+    pub rt_period_us: Option<i64>,
+    /// The timer slack the loop gets after setting its own, ns.
+    pub timer_slack_ns: Option<u64>,
+}
+
+impl Machine {
+    /// Reads this machine's limits, capabilities and kernel settings.
+    pub fn read(cpu: Option<usize>) -> Self {
+        let text = |p: &str| fs::read_to_string(p).ok().map(|s| s.trim().to_owned());
+        let caps = text("/proc/self/status")
+            .and_then(|s| {
+                s.lines()
+                    .find_map(|l| l.strip_prefix("CapEff:"))
+                    .and_then(|h| u64::from_str_radix(h.trim(), 16).ok())
+            })
+            .unwrap_or(0);
+        let governor = cpu.and_then(|c| {
+            text(&format!(
+                "/sys/devices/system/cpu/cpu{c}/cpufreq/scaling_governor"
+            ))
+        });
+        Self {
+            rtprio: rlimit(libc::RLIMIT_RTPRIO),
+            memlock: rlimit(libc::RLIMIT_MEMLOCK),
+            cap_sys_nice: caps & (1 << 23) != 0,
+            cap_ipc_lock: caps & (1 << 14) != 0,
+            online: text("/sys/devices/system/cpu/online")
+                .map(|s| cpu_list(&s))
+                .unwrap_or_default(),
+            isolated: text("/sys/devices/system/cpu/isolated")
+                .map(|s| cpu_list(&s))
+                .unwrap_or_default(),
+            clocksource: text("/sys/devices/system/clocksource/clocksource0/current_clocksource"),
+            governor,
+            rt_runtime_us: text("/proc/sys/kernel/sched_rt_runtime_us")
+                .and_then(|s| s.parse().ok()),
+            rt_period_us: text("/proc/sys/kernel/sched_rt_period_us").and_then(|s| s.parse().ok()),
+            timer_slack_ns: timer_slack(),
+        }
+    }
+}
+
+/// A resource's soft limit; None when unlimited.
+fn rlimit(resource: libc::__rlimit_resource_t) -> Option<u64> {
+    let mut lim = libc::rlimit {
+        rlim_cur: 0,
+        rlim_max: 0,
+    };
+    // SAFETY: a valid out-pointer to one rlimit.
+    if unsafe { libc::getrlimit(resource, &mut lim) } != 0 || lim.rlim_cur == libc::RLIM_INFINITY {
+        return None;
+    }
+    Some(lim.rlim_cur)
+}
+
+/// The slack this thread's sleeps get once the loop has asked for 1 ns.
+fn timer_slack() -> Option<u64> {
+    quadleg_ipc::scheduling::tight_timer_slack().ok()?;
+    // SAFETY: PR_GET_TIMERSLACK takes no argument and returns the slack.
+    let slack = unsafe { libc::prctl(libc::PR_GET_TIMERSLACK) };
+    u64::try_from(slack).ok()
+}
+
+/// A kernel CPU list ("0-3,6"), as numbers; an empty text is no CPU.
+pub fn cpu_list(text: &str) -> Vec<usize> {
+    let mut out = Vec::new();
+    for part in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+        let (a, b) = part.split_once('-').unwrap_or((part, part));
+        if let (Ok(a), Ok(b)) = (a.parse::<usize>(), b.parse::<usize>()) {
+            out.extend(a..=b);
+        }
+    }
+    out
+}
+
+/// The FMU the run would load and whether it has this platform's binary.
+pub fn fmu_finding(cli: &Cli) -> Finding {
+    let name = "FMU platform";
+    let platform = Platform::current();
+    let path = match cli.fmu.clone().map_or_else(locate::default_fmu, Ok) {
+        Ok(p) => p,
+        Err(looked) => {
+            let looked: Vec<String> = looked.iter().map(|p| p.display().to_string()).collect();
+            return Finding {
+                name,
+                verdict: Verdict::Missing,
+                found: format!("no controller FMU; looked in {}", looked.join(", ")),
+                fix:
+                    "pass --fmu PATH, or unpack the bundle so that share/quadleg/ sits beside bin/"
+                        .into(),
+            };
+        }
+    };
+    let Some(platform) = platform else {
+        return Finding {
+            name,
+            verdict: Verdict::Missing,
+            found: format!(
+                "{}: this machine is no platform the FMU is built for",
+                path.display()
+            ),
+            fix: "run on x86-64 Linux, aarch64 Linux or x86-64 Windows".into(),
+        };
+    };
+    let wanted = platform.binary(2, "QuadLegController");
+    let has = fs::File::open(&path)
+        .ok()
+        .and_then(|f| zip::ZipArchive::new(f).ok())
+        .map(|mut z| z.by_name(&wanted).is_ok());
+    match has {
+        Some(true) => Finding {
+            name,
+            verdict: Verdict::Ok,
+            found: format!("{} has {wanted}", path.display()),
+            fix: String::new(),
+        },
+        Some(false) => Finding {
+            name,
+            verdict: Verdict::Missing,
+            found: format!("{} has no {wanted}", path.display()),
+            fix: format!(
+                "use the release's FMU, which carries {}",
+                platform.rust_target()
+            ),
+        },
+        None => Finding {
+            name,
+            verdict: Verdict::Missing,
+            found: format!("{}: not a readable FMU archive", path.display()),
+            fix: "pass --fmu with the release's QuadLegController.fmu".into(),
+        },
+    }
+}
+
+/// Each prerequisite's verdict on `machine` for the settings in `cli`.
+pub fn judge(cli: &Cli, m: &Machine) -> Vec<Finding> {
+    let mut out = Vec::new();
+    let need = |b: bool| if b { Verdict::Missing } else { Verdict::Advice };
+    let ok_or = |good: bool, bad: Verdict| if good { Verdict::Ok } else { bad };
+    let realtime = cli.rt_priority.is_some();
+
+    let wanted = cli.rt_priority.unwrap_or(80);
+    let rt_ok = m.cap_sys_nice || m.rtprio.is_none_or(|l| l >= wanted as u64);
+    out.push(Finding {
+        name: "rtprio limit",
+        verdict: ok_or(rt_ok, need(realtime)),
+        found: match (m.rtprio, m.cap_sys_nice) {
+            (_, true) => "CAP_SYS_NICE: any SCHED_FIFO priority".into(),
+            (None, _) => "unlimited".into(),
+            (Some(l), _) => format!("{l} (SCHED_FIFO {wanted} needs {wanted})"),
+        },
+        fix: format!(
+            "LimitRTPRIO={wanted} in the unit, or `@quadleg - rtprio {wanted}` in /etc/security/limits.d/quadleg.conf"
+        ),
+    });
+
+    let lock_ok = m.cap_ipc_lock || m.memlock.is_none();
+    out.push(Finding {
+        name: "memlock limit",
+        verdict: ok_or(lock_ok, need(realtime)),
+        found: match (m.memlock, m.cap_ipc_lock) {
+            (_, true) => "CAP_IPC_LOCK: any amount".into(),
+            (None, _) => "unlimited".into(),
+            (Some(l), _) => format!("{} KiB (mlockall of the whole process needs unlimited)", l / 1024),
+        },
+        fix: "LimitMEMLOCK=infinity in the unit, or `@quadleg - memlock unlimited` in /etc/security/limits.d/quadleg.conf".into(),
+    });
+
+    if let Some(cpu) = cli.cpu {
+        out.push(Finding {
+            name: "CPU",
+            verdict: ok_or(m.online.contains(&cpu), Verdict::Missing),
+            found: format!("--cpu {cpu}; online: {}", list(&m.online)),
+            fix: "pick an online CPU for --cpu".into(),
+        });
+    }
+    let isolated = cli.cpu.is_some_and(|c| m.isolated.contains(&c));
+    out.push(Finding {
+        name: "CPU isolation",
+        verdict: ok_or(isolated, Verdict::Advice),
+        found: match cli.cpu {
+            Some(c) => format!("--cpu {c}; isolated: {}", list(&m.isolated)),
+            None => format!("no --cpu; isolated: {}", list(&m.isolated)),
+        },
+        fix: "pin the loop with --cpu N and keep other work off it: isolcpus=N nohz_full=N on the kernel command line (or CPUAffinity= of every other unit)".into(),
+    });
+
+    let slack_ok = m.timer_slack_ns.is_some_and(|s| s <= 1);
+    out.push(Finding {
+        name: "timer slack",
+        verdict: ok_or(slack_ok, Verdict::Advice),
+        found: m
+            .timer_slack_ns
+            .map_or("PR_SET_TIMERSLACK refused".into(), |s| format!("{s} ns after the loop's own setting")),
+        fix: "a kernel without prctl(PR_SET_TIMERSLACK) lets sleeps end 50 µs late: use SCHED_FIFO (--rt-priority), whose sleeps have none".into(),
+    });
+
+    let good_clock = [
+        "tsc",
+        "arch_sys_counter",
+        "kvm-clock",
+        "hyperv_clocksource_tsc_page",
+    ];
+    let clock_ok = m
+        .clocksource
+        .as_deref()
+        .is_some_and(|c| good_clock.contains(&c));
+    out.push(Finding {
+        name: "clock source",
+        verdict: ok_or(clock_ok, Verdict::Advice),
+        found: m.clocksource.clone().unwrap_or_else(|| "unknown".into()),
+        fix: "a clock source without a vDSO read (hpet, acpi_pm) costs a system call per clock read: clocksource=tsc on the kernel command line, when the TSC is stable".into(),
+    });
+
+    if cli.cpu.is_some() {
+        let gov_ok = m.governor.as_deref().is_none_or(|g| g == "performance");
+        out.push(Finding {
+            name: "CPU governor",
+            verdict: ok_or(gov_ok, Verdict::Advice),
+            found: m
+                .governor
+                .clone()
+                .unwrap_or_else(|| "not exposed (no cpufreq)".into()),
+            fix: "`cpupower frequency-set -g performance`: a CPU that clocks down wakes later"
+                .into(),
+        });
+    }
+
+    // Throttled: real-time threads may run only `runtime` of each `period`.
+    let throttled = match (m.rt_runtime_us, m.rt_period_us) {
+        (Some(r), Some(p)) => r >= 0 && r < p,
+        (Some(r), None) => r >= 0,
+        _ => false,
+    };
+    out.push(Finding {
+        name: "RT throttling",
+        verdict: ok_or(!throttled || !realtime || cli.spin_us == 0, Verdict::Advice),
+        found: m
+            .rt_runtime_us
+            .map_or("unknown".into(), |r| {
+                let p = m.rt_period_us.map_or("?".into(), |p| p.to_string());
+                format!("sched_rt_runtime_us = {r} of sched_rt_period_us = {p}")
+            }),
+        fix: "real-time threads are paused for what is left of each period beyond their budget (50 ms of each second by default): keep --spin-us small, or set kernel.sched_rt_runtime_us = -1 on a machine whose real-time loop is isolated".into(),
+    });
+    out
+}
+
+fn list(cpus: &[usize]) -> String {
+    if cpus.is_empty() {
+        "none".into()
+    } else {
+        cpus.iter()
+            .map(usize::to_string)
+            .collect::<Vec<_>>()
+            .join(",")
+    }
+}
+
+/// Prints every finding; true when none the settings need is missing.
+pub fn report(cli: &Cli) -> bool {
+    let mut findings = judge(cli, &Machine::read(cli.cpu));
+    findings.push(fmu_finding(cli));
+    for f in &findings {
+        println!("{f}");
+    }
+    let missing = findings
+        .iter()
+        .filter(|f| f.verdict == Verdict::Missing)
+        .count();
+    if missing == 0 {
+        println!("quadleg-run --check: every prerequisite of these settings is met");
+    } else {
+        println!("quadleg-run --check: {missing} prerequisite(s) of these settings missing");
+    }
+    missing == 0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    fn cli(args: &[&str]) -> Cli {
+        Cli::try_parse_from(["quadleg-run", "--check"].iter().chain(args)).unwrap()
+    }
+
+    fn verdict(findings: &[Finding], name: &str) -> Verdict {
+        findings.iter().find(|f| f.name == name).unwrap().verdict
+    }
+
+    #[test]
+    fn kernel_cpu_lists_are_read() {
+        assert_eq!(cpu_list("0-2,5"), [0, 1, 2, 5]);
+        assert_eq!(cpu_list(""), Vec::<usize>::new());
+    }
+
+    #[test]
+    fn a_priority_needs_the_rtprio_and_memlock_limits() {
+        let tight = Machine {
+            rtprio: Some(0),
+            memlock: Some(8 << 20),
+            online: vec![0, 1],
+            ..Machine::default()
+        };
+        let f = judge(&cli(&["--rt-priority", "80"]), &tight);
+        assert_eq!(verdict(&f, "rtprio limit"), Verdict::Missing);
+        assert_eq!(verdict(&f, "memlock limit"), Verdict::Missing);
+        assert!(f[0].fix.contains("LimitRTPRIO=80"), "{}", f[0].fix);
+        // Without --rt-priority the same limits are advice only.
+        let f = judge(&cli(&[]), &tight);
+        assert_eq!(verdict(&f, "rtprio limit"), Verdict::Advice);
+        // A limit of 80 grants 80, not 90; CAP_SYS_NICE grants any.
+        let eighty = Machine {
+            rtprio: Some(80),
+            ..tight
+        };
+        assert_eq!(
+            verdict(
+                &judge(&cli(&["--rt-priority", "80"]), &eighty),
+                "rtprio limit"
+            ),
+            Verdict::Ok
+        );
+        assert_eq!(
+            verdict(
+                &judge(&cli(&["--rt-priority", "90"]), &eighty),
+                "rtprio limit"
+            ),
+            Verdict::Missing
+        );
+        let cap = Machine {
+            cap_sys_nice: true,
+            ..eighty
+        };
+        assert_eq!(
+            verdict(&judge(&cli(&["--rt-priority", "90"]), &cap), "rtprio limit"),
+            Verdict::Ok
+        );
+    }
+
+    #[test]
+    fn a_cpu_must_be_online_and_is_better_isolated() {
+        let m = Machine {
+            online: vec![0, 1],
+            isolated: vec![1],
+            ..Machine::default()
+        };
+        assert_eq!(
+            verdict(&judge(&cli(&["--cpu", "4"]), &m), "CPU"),
+            Verdict::Missing
+        );
+        assert_eq!(
+            verdict(&judge(&cli(&["--cpu", "0"]), &m), "CPU isolation"),
+            Verdict::Advice
+        );
+        assert_eq!(
+            verdict(&judge(&cli(&["--cpu", "1"]), &m), "CPU isolation"),
+            Verdict::Ok
+        );
+    }
+
+    #[test]
+    fn a_missing_fmu_names_where_it_looked() {
+        let f = fmu_finding(&cli(&["--fmu", "/nonexistent/QuadLegController.fmu"]));
+        assert_eq!(f.verdict, Verdict::Missing);
+        assert!(f.found.contains("not a readable FMU"), "{}", f.found);
+    }
+}
