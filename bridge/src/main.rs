@@ -48,7 +48,9 @@ struct Cli {
     /// Listen on tcp/127.0.0.1:PORT (ignored with --config).
     #[arg(long, default_value_t = settings::DEFAULT_PORT)]
     port: u16,
-    /// A zenoh JSON5 config file that replaces the loopback defaults (multi-host, router, TLS, ACL).
+    /// A zenoh JSON5 config file that replaces the loopback defaults (multi-host,
+    /// router, TLS, ACL); a bare name that is no file here is looked for in the
+    /// installed bundle's share/quadleg/zenoh/ (robot.json5, robot-tls.json5).
     #[arg(long)]
     config: Option<PathBuf>,
     /// Publish every Nth sample only.
@@ -115,7 +117,10 @@ fn discover(config: &Config) -> Result<Vec<LegName>, BridgeError> {
 fn run(cli: &Cli) -> Result<(), BridgeError> {
     node::quiet_logs();
     let zconfig = match &cli.config {
-        Some(path) => settings::from_file(path)?,
+        Some(path) => {
+            let exe = std::env::current_exe().ok();
+            settings::from_file(&settings::resolve(path, exe.as_deref()))?
+        }
         None => settings::loopback(cli.port)?,
     };
     let session = zenoh::open(zconfig)

@@ -1,7 +1,7 @@
 //! The bridge's zenoh configuration: loopback only and no scouting unless a config
 //! file says otherwise.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use zenoh::Config;
 
@@ -41,6 +41,21 @@ pub fn loopback(port: u16) -> Result<Config, BridgeError> {
 }
 
 /// A zenoh JSON5 configuration file, which replaces every default above.
+/// The config file `--config` names: the path itself, or, for a bare file name
+/// that is no file here, the installed bundle's copy in
+/// `<prefix>/share/quadleg/zenoh/` beside the binary's `<prefix>/bin/`.
+pub fn resolve(given: &Path, exe: Option<&Path>) -> PathBuf {
+    let bare = given.parent().is_none_or(|p| p.as_os_str().is_empty());
+    if given.exists() || !bare {
+        return given.to_path_buf();
+    }
+    exe.and_then(Path::parent)
+        .and_then(Path::parent)
+        .map(|prefix| prefix.join("share/quadleg/zenoh").join(given))
+        .filter(|p| p.is_file())
+        .unwrap_or_else(|| given.to_path_buf())
+}
+
 pub fn from_file(path: &Path) -> Result<Config, BridgeError> {
     Config::from_file(path).map_err(|e| {
         BridgeError::Config(format!("cannot use zenoh config {}: {e}", path.display()))
@@ -50,6 +65,27 @@ pub fn from_file(path: &Path) -> Result<Config, BridgeError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_bare_config_name_is_found_in_the_bundle_beside_the_binary() {
+        let root = std::env::temp_dir().join(format!("quadleg-bundle-{}", std::process::id()));
+        let zenoh = root.join("share/quadleg/zenoh");
+        std::fs::create_dir_all(&zenoh).unwrap();
+        std::fs::write(zenoh.join("robot.json5"), "{}").unwrap();
+        let exe = root.join("bin/quadleg-bridge");
+        let name = Path::new("robot.json5");
+        assert_eq!(resolve(name, Some(&exe)), zenoh.join("robot.json5"));
+        // A path is taken as given, and so is a name the bundle does not have.
+        assert_eq!(
+            resolve(Path::new("./robot.json5"), Some(&exe)),
+            Path::new("./robot.json5")
+        );
+        assert_eq!(
+            resolve(Path::new("lab.json5"), Some(&exe)),
+            Path::new("lab.json5")
+        );
+        std::fs::remove_dir_all(&root).unwrap();
+    }
 
     #[test]
     fn a_config_file_zenoh_cannot_use_is_a_config_error() {
