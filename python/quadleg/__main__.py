@@ -21,7 +21,7 @@ def main(argv=None):
     m = commands.add_parser("map", help="run a robustness map (docs/map.md) and write its table")
     m.add_argument("scenario", help="map scenario TOML file, e.g. scenarios/map.toml")
     m.add_argument("--scheduler", metavar="ADDR", help="a Dask scheduler, e.g. tcp://host:8786; by default the map runs in this process")
-    m.add_argument("--fmu", help="QuadLegController.fmu; by default $QUADLEG_FMU or the repository's target/fmu/")
+    m.add_argument("--fmu", help="QuadLegController.fmu; by default $QUADLEG_FMU, the one the release's wheel carries, else the repository's target/fmu/")
     m.add_argument("--out", default="results/map", help="output directory [default: results/map]")
     m.add_argument(
         "--report",

@@ -6,6 +6,7 @@ import hashlib
 import itertools
 import math
 import os
+import platform
 import re
 import shutil
 import tempfile
@@ -103,6 +104,26 @@ def settings(model, scenario, point):
     return values, steps
 
 
+# FMI 2.0's binaries folder for this machine, by (system, machine). fmpy 0.3.32
+# names aarch64 Linux `linux64` (FMPy issue #395) and would load the x86-64
+# library; the FMU keeps aarch64's in `aarch64-linux`, FMI 3.0's name for it.
+_FMI2_FOLDERS = {
+    ("Linux", "x86_64"): ("linux64", ".so"),
+    ("Linux", "aarch64"): ("aarch64-linux", ".so"),
+    ("Windows", "AMD64"): ("win64", ".dll"),
+}
+
+
+def library_path(unzipdir, identifier):
+    """The FMU's shared library for this machine, named to fmpy so that its own
+    folder rule is never used."""
+    key = (platform.system(), platform.machine())
+    if key not in _FMI2_FOLDERS:
+        raise RuntimeError(f"the FMU has no binary for {key[0]} on {key[1]}: it carries x86_64-linux, aarch64-linux and x86_64-windows")
+    folder, suffix = _FMI2_FOLDERS[key]
+    return str(Path(unzipdir, "binaries", folder, identifier + suffix))
+
+
 class Runner:
     """Runs points in one loaded copy of the FMU's binary."""
 
@@ -117,7 +138,13 @@ class Runner:
         self.callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
         self.callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
         self.callbacks.componentEnvironment = self.key
-        self.fmu = FMU2Slave(guid=model.guid, unzipDirectory=unzipdir, modelIdentifier=model.identifier, instanceName="quadleg-map")
+        self.fmu = FMU2Slave(
+            guid=model.guid,
+            unzipDirectory=unzipdir,
+            modelIdentifier=model.identifier,
+            instanceName="quadleg-map",
+            libraryPath=library_path(unzipdir, model.identifier),
+        )
 
     def run(self, scenario, point):
         """(status, metrics, message) of one point. An instance costs microseconds

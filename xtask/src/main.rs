@@ -9,10 +9,13 @@ use std::process::{Command, ExitCode};
 use quadleg_fmi::Platform;
 
 mod cross;
+mod dist;
 mod fmi3;
 mod fmi_sim;
+mod licenses;
 mod package;
 mod platforms;
+mod release;
 mod ssp;
 mod zenohd;
 
@@ -26,13 +29,19 @@ commands:
           QuadLegSystem.ssp, each with x86_64-linux, aarch64-linux and
           x86_64-windows binaries (installs the cross toolchain on first use)
   fmu --host-only  the same with this machine's binary only, for quick local work
+  dist [--out DIR] [--host-only]  the release in dist/ (docs/deploy.md): the FMUs
+          and the SSP, a robot bundle per Linux target (x86-64, aarch64), the
+          wheel, the licences, manifest.json and SHA256SUMS
+  dist --check  the whole release twice, from this clone and from a clone in
+          another directory; their SHA256SUMS must agree; then the release's
+          tests (not part of `test`: two builds and the aarch64 bridge)
   cross   the robot computer's binaries for aarch64: quadleg-plant, quadleg-run
           and quadleg-bridge in target/cross/ (not part of `test`)
   bench   every criterion benchmark, then fmpy's, each platform's, the bridge's and the
           real-time benchmarks
   generate  rewrite the generated contracts: docs/ipc.md's tables, python/quadleg_ipc.py,
-          urdf/quadleg_leg.urdf, docs/figures/leg_nominal.png, modelDescription/
-          and docs/parameters.md
+          urdf/quadleg_leg.urdf, docs/figures/leg_nominal.png, modelDescription/,
+          docs/parameters.md and the third-party licence lists in licenses/
   fmi-sim  the controller FMU under rust-fmi's fmi-sim against the study (installs
           libclang-dev and fmi-sim on first use; not part of `test`)
   fuzz N  N seeded random FMI call sequences against the FMU, each in its own
@@ -49,6 +58,7 @@ fn main() -> ExitCode {
             Some(other) => Err(format!("fmu takes --host-only or nothing, not `{other}`")),
         }
         .map(|path| println!("xtask: wrote {}", path.display())),
+        Some("dist") => dist_command(&args[1..]),
         Some("cross") => platforms::robot_binaries().map(|_| ()),
         Some("fuzz") => fuzz(args.get(1).map_or("5000", String::as_str)),
         Some("generate") => generate(),
@@ -117,11 +127,18 @@ fn test() -> Result {
         "-D",
         "warnings",
     ]))?;
+    // Every archive carries these lists, so a stale one fails before packaging.
+    licenses::check()?;
     // The runner's tests load the packaged FMU, so it is packaged first, with
     // every platform's binary.
-    let fmu = fmu(&Platform::ALL)?;
+    let built = package_fmus(&Platform::ALL)?;
+    let fmu = built[0].fmu.clone();
     run(cargo().args(["test", "--workspace", "--release"]))?;
     processes(false)?;
+    // This machine's release, which test_dist.py installs and runs outside the
+    // clone; `cargo xtask dist --check` does the same with aarch64's bundle.
+    let release = target_dir(&root()).join("dist-test");
+    dist::write(&release, &ROBOTS[..1], &built)?;
     // Each platform's binaries, run: the FMU crates' tests for aarch64 under
     // qemu here, the FMI host and the robot binaries by test_platforms.py.
     let hosts = platforms::hosts()?;
@@ -134,6 +151,7 @@ fn test() -> Result {
         ("check_urdf", "liburdfdom-tools"),
         ("ip", "iproute2"),
         ("openssl", "openssl"),
+        ("systemd-analyze", "systemd"),
     ])?;
     // The two-machine test's router (about 3 CPU-minutes to build, once).
     let zenohd = zenohd::install()?;
@@ -164,6 +182,7 @@ fn test() -> Result {
         )
         .env("QUADLEG_RUN", target.join("release").join("quadleg-run"))
         .env("QUADLEG_ZENOHD", zenohd)
+        .env("QUADLEG_DIST", &release)
         .env("QUADLEG_PLATFORMS", platforms::describe(&hosts, &robot)))?;
     no_rebuilds()
 }
@@ -283,6 +302,7 @@ fn generate() -> Result {
             "leg_picture",
         ])
         .env("QUADLEG_REGENERATE", "1"))?;
+    licenses::refresh()?;
     fmu(&[Platform::X86_64Linux]).map(|_| ())
 }
 
@@ -428,12 +448,124 @@ fn refresh(path: &Path, text: &str) -> Result {
 /// `target/fmu/QuadLegPlant.fmu`, their FMI 3.0 twins and
 /// `target/fmu/QuadLegSystem.ssp`. Returns the controller's path.
 fn fmu(platforms: &[Platform]) -> Result<PathBuf> {
-    let built = package::build_all(&root(), platforms)?;
+    let built = package_fmus(platforms)?;
     let controller = built.first().expect("the controller is built first");
-    let out = controller.fmu.clone();
+    Ok(controller.fmu.clone())
+}
+
+/// Everything `cargo xtask fmu` packages, and what packaging each FMU left.
+fn package_fmus(platforms: &[Platform]) -> Result<Vec<package::Built>> {
+    let built = package::build_all(&root(), platforms)?;
     ssp::write(&root(), &built)?;
     fmi3::write(&root(), &built)?;
-    Ok(out)
+    Ok(built)
+}
+
+/// The Linux targets a release has a robot bundle for.
+const ROBOTS: [Platform; 2] = [Platform::X86_64Linux, Platform::Aarch64Linux];
+
+/// `cargo xtask dist [--out DIR] [--host-only] [--check]`.
+fn dist_command(args: &[String]) -> Result {
+    let mut out = root().join("dist");
+    let mut robots: &[Platform] = &ROBOTS;
+    let mut check = false;
+    let mut args = args.iter();
+    while let Some(arg) = args.next() {
+        match arg.as_str() {
+            "--out" => {
+                out = args
+                    .next()
+                    .map(PathBuf::from)
+                    .ok_or("--out takes a directory")?;
+            }
+            "--host-only" => robots = &ROBOTS[..1],
+            "--check" => check = true,
+            other => {
+                return Err(format!(
+                    "dist takes --out DIR, --host-only or --check, not `{other}`"
+                ));
+            }
+        }
+    }
+    if !check {
+        let built = package_fmus(&Platform::ALL)?;
+        return dist::write(&out, robots, &built).map(|_| ());
+    }
+    if robots.len() != ROBOTS.len() {
+        return Err("--check builds the whole release; it takes no --host-only".into());
+    }
+    dist_check(&out)
+}
+
+/// Builds the release in `out` and again from a clone of the commit in another
+/// directory (sharing this one's compiled dependencies, whose paths are the
+/// registry's in both), compares their SHA256SUMS, then runs the release's tests
+/// on `out`, the aarch64 ones included.
+fn dist_check(out: &Path) -> Result {
+    let commit = release::commit()?;
+    if commit.dirty {
+        return Err(format!(
+            "the working tree differs from {}: --check compares two builds of one commit, so commit first",
+            commit.id
+        ));
+    }
+    dist::write(out, &ROBOTS, &package_fmus(&Platform::ALL)?)?;
+    let target = target_dir(&root());
+    let clone = target.join("dist-check").join("clone");
+    if clone.exists() {
+        fs::remove_dir_all(&clone).map_err(|e| format!("{}: {e}", clone.display()))?;
+    }
+    run(Command::new("git")
+        .args(["clone", "--quiet"])
+        .arg(root())
+        .arg(&clone))?;
+    run(Command::new("git")
+        .args(["checkout", "--quiet", &commit.id])
+        .current_dir(&clone))?;
+    let second = target.join("dist-check").join("dist");
+    run(
+        Command::new(env::var_os("CARGO").unwrap_or_else(|| "cargo".into()))
+            .args(["xtask", "dist", "--out"])
+            .arg(&second)
+            .current_dir(&clone)
+            .env("CARGO_TARGET_DIR", &target),
+    )?;
+    let sums = |dir: &Path| {
+        fs::read_to_string(dir.join("SHA256SUMS")).map_err(|e| format!("{}: {e}", dir.display()))
+    };
+    let (a, b) = (sums(out)?, sums(&second)?);
+    if a != b {
+        let differ: Vec<&str> = a.lines().filter(|l| !b.lines().any(|m| m == *l)).collect();
+        return Err(format!(
+            "two builds of {} differ: {} and {} disagree on\n{}",
+            commit.id,
+            out.display(),
+            second.display(),
+            differ.join("\n")
+        ));
+    }
+    eprintln!(
+        "xtask: {} and {} have the same SHA256SUMS ({} files)",
+        out.display(),
+        second.display(),
+        a.lines().count()
+    );
+    let python = venv()?;
+    debian(&[
+        ("systemd-analyze", "systemd"),
+        ("qemu-aarch64", "qemu-user"),
+    ])?;
+    run(Command::new(python)
+        .args([
+            "-m",
+            "pytest",
+            "tests/python/test_dist.py",
+            "-q",
+            "-p",
+            "no:cacheprovider",
+        ])
+        .current_dir(root())
+        .env("QUADLEG_DIST", out))
 }
 
 #[cfg(test)]

@@ -104,7 +104,7 @@ pub fn aarch64_tests() -> Result {
     Ok(())
 }
 
-/// `cargo xtask cross`: the robot computer's binaries for aarch64,
+/// `cargo xtask cross`: the robot computer's binaries for aarch64, `quadleg`,
 /// `quadleg-plant`, `quadleg-run` and `quadleg-bridge` (zenoh: the longest build,
 /// so not part of `test`, which runs the plant and runner that the FMUs' aarch64
 /// build makes). Returns their directory.
@@ -112,6 +112,10 @@ pub fn robot_binaries() -> Result<PathBuf> {
     let toolchain = Toolchain::get(Platform::Aarch64Linux)?;
     let mut cmd = toolchain.cargo("build")?;
     cmd.args([
+        "--package",
+        "quadleg-study",
+        "--bin",
+        "quadleg",
         "--package",
         "quadleg-plant",
         "--bin",
@@ -127,7 +131,7 @@ pub fn robot_binaries() -> Result<PathBuf> {
     ]);
     run(&mut cmd)?;
     let dir = cross::release_dir(Platform::Aarch64Linux);
-    for bin in ["quadleg-plant", "quadleg-run", "quadleg-bridge"] {
+    for bin in crate::dist::BINARIES {
         let path = dir.join(bin);
         let size = fs::metadata(&path).map_err(|e| format!("{}: {e}", path.display()))?;
         eprintln!("xtask: built {} ({} bytes)", path.display(), size.len());
