@@ -1,11 +1,19 @@
 //! The licences of the Rust crates each shipped artefact links, gathered by
 //! cargo-about from the crates' own licence files and kept in
-//! `licenses/<package>.md`: `cargo xtask generate` rewrites them, `cargo xtask
-//! test` fails when one is stale, and every archive carries the ones it links.
+//! `licenses/<package>.md`: `cargo xtask generate` rewrites them, and every
+//! archive carries the ones it links.
+//!
+//! The lists follow from Cargo.lock (which crates, at which versions, each package
+//! links) and cargo-about's settings, so `licenses/inputs.sha256` records those
+//! files' hash: `cargo xtask test` fails when it is not today's, without building
+//! cargo-about, and `cargo xtask dist --check` regenerates every list and
+//! compares.
 
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Command;
+
+use sha2::{Digest, Sha256};
 
 use crate::{Result, cargo, root, run, target_dir};
 
@@ -76,17 +84,50 @@ fn generated() -> Result<Vec<(String, String)>> {
         .collect()
 }
 
-/// Rewrites the tracked lists (`cargo xtask generate`).
+/// What the lists are made from, hashed: Cargo.lock and cargo-about's settings.
+const INPUTS: [&str; 3] = ["Cargo.lock", "licenses/about.toml", "licenses/about.hbs"];
+
+fn inputs_hash() -> Result<String> {
+    let mut text = String::new();
+    for name in INPUTS {
+        let bytes = read(&root().join(name))?;
+        let sum: String = Sha256::digest(&bytes)
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect();
+        text.push_str(&format!("{sum}  {name}\n"));
+    }
+    Ok(text)
+}
+
+fn stamp() -> PathBuf {
+    root().join("licenses/inputs.sha256")
+}
+
+/// Rewrites the tracked lists and their inputs' hash (`cargo xtask generate`).
 pub fn refresh() -> Result {
     for (package, text) in generated()? {
         crate::refresh(&tracked(&package), &text)?;
     }
-    Ok(())
+    crate::refresh(&stamp(), &inputs_hash()?)
+}
+
+/// Fails when Cargo.lock or cargo-about's settings changed since the lists were
+/// generated.
+pub fn check_inputs() -> Result {
+    let now = inputs_hash()?;
+    if fs::read_to_string(stamp()).ok().as_deref() == Some(now.as_str()) {
+        return Ok(());
+    }
+    Err(format!(
+        "the third-party licence lists in licenses/ were made from another Cargo.lock or about.toml (licenses/inputs.sha256 differs from:\n{now}); run `cargo xtask generate` and commit them"
+    ))
 }
 
 /// Fails when a tracked list differs from what cargo-about gives for today's
 /// Cargo.lock, naming the stale files.
 pub fn check() -> Result {
+    check_inputs()?;
     let stale: Vec<String> = generated()?
         .into_iter()
         .filter(|(package, text)| {

@@ -128,7 +128,7 @@ fn test() -> Result {
         "warnings",
     ]))?;
     // Every archive carries these lists, so a stale one fails before packaging.
-    licenses::check()?;
+    licenses::check_inputs()?;
     // The runner's tests load the packaged FMU, so it is packaged first, with
     // every platform's binary.
     let built = package_fmus(&Platform::ALL)?;
@@ -509,6 +509,7 @@ fn dist_check(out: &Path) -> Result {
             commit.id
         ));
     }
+    licenses::check()?;
     dist::write(out, &ROBOTS, &package_fmus(&Platform::ALL)?)?;
     let target = target_dir(&root());
     let clone = target.join("dist-check").join("clone");
