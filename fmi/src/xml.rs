@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use crate::info::{EnumType, Header};
 use crate::variable::{Causality, Variability};
 
-#[derive(Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct UnitDefinitions {
     #[serde(rename = "Unit", default)]
     pub units: Vec<Unit>,
@@ -55,7 +55,7 @@ pub struct Item {
     pub description: String,
 }
 
-#[derive(Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct LogCategories {
     #[serde(rename = "Category", default)]
     pub categories: Vec<Category>,
@@ -69,7 +69,7 @@ pub struct Category {
     pub description: String,
 }
 
-#[derive(Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct DefaultExperiment {
     #[serde(rename = "@startTime")]
     pub start_time: f64,

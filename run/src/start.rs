@@ -1,7 +1,6 @@
 //! `--set NAME=VALUE`: start values, checked against the FMU's description before
 //! any instance exists, and set in initialization mode.
 
-use fmi_schema::fmi2::Causality;
 use quadleg_core::ControllerKind;
 use quadleg_fmi::Enumeration;
 
@@ -37,7 +36,7 @@ pub fn parse(fmu: &Fmu, text: &str) -> Result<(Variable, Value), RunError> {
         )));
     }
     let v = fmu.variable(name).map_err(|e| refused(e.to_string()))?;
-    if v.causality != Causality::Parameter {
+    if v.causality != "parameter" {
         return Err(refused(format!(
             "`{name}` is not a parameter (its causality is {})",
             v.causality

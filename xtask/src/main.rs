@@ -152,6 +152,7 @@ fn test() -> Result {
         ("ip", "iproute2"),
         ("openssl", "openssl"),
         ("systemd-analyze", "systemd"),
+        ("mmdebstrap", "mmdebstrap"),
     ])?;
     // The two-machine test's router (about 3 CPU-minutes to build, once).
     let zenohd = zenohd::install()?;
@@ -555,6 +556,7 @@ fn dist_check(out: &Path) -> Result {
     debian(&[
         ("systemd-analyze", "systemd"),
         ("qemu-aarch64", "qemu-user"),
+        ("mmdebstrap", "mmdebstrap"),
     ])?;
     run(Command::new(python)
         .args([

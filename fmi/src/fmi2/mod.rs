@@ -7,6 +7,8 @@ pub mod api;
 mod export;
 pub mod ffi;
 pub mod functions;
+#[cfg(feature = "host")]
+pub mod host;
 pub mod linked;
 pub mod xml;
 

@@ -20,8 +20,10 @@ pub use crate::xml::{
 };
 use crate::xml::{causality_name, initial_name, variability_name};
 
-#[derive(Debug, PartialEq, Serialize, Deserialize)]
-#[serde(rename = "fmiModelDescription")]
+/// Read leniently: what FMI 2.0's schema lets a description leave out defaults,
+/// so that the one reader also takes other tools' FMUs.
+#[derive(Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(rename = "fmiModelDescription", default)]
 pub struct ModelDescription {
     #[serde(rename = "@fmiVersion")]
     pub fmi_version: String,
@@ -60,7 +62,8 @@ pub struct ModelDescription {
     pub model_structure: ModelStructure,
 }
 
-#[derive(Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct CoSimulation {
     #[serde(rename = "@modelIdentifier")]
     pub model_identifier: String,
@@ -96,7 +99,7 @@ pub struct TypeDefinitions {
 pub struct SimpleType {
     #[serde(rename = "@name")]
     pub name: String,
-    #[serde(rename = "@description")]
+    #[serde(rename = "@description", default)]
     pub description: String,
     #[serde(rename = "Enumeration")]
     pub enumeration: Items,
@@ -108,7 +111,7 @@ pub struct Items {
     pub items: Vec<Item>,
 }
 
-#[derive(Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ModelVariables {
     #[serde(rename = "ScalarVariable", default)]
     pub variables: Vec<ScalarVariable>,
@@ -120,16 +123,24 @@ pub struct ScalarVariable {
     pub name: String,
     #[serde(rename = "@valueReference")]
     pub value_reference: u32,
-    #[serde(rename = "@causality")]
+    #[serde(rename = "@causality", default = "local")]
     pub causality: String,
-    #[serde(rename = "@variability")]
+    #[serde(rename = "@variability", default = "continuous")]
     pub variability: String,
     #[serde(rename = "@initial", skip_serializing_if = "Option::is_none", default)]
     pub initial: Option<String>,
-    #[serde(rename = "@description")]
+    #[serde(rename = "@description", default)]
     pub description: String,
     #[serde(rename = "$value")]
     pub element: Element,
+}
+
+/// FMI 2.0's defaults for a variable's causality and variability.
+fn local() -> String {
+    "local".into()
+}
+fn continuous() -> String {
+    "continuous".into()
 }
 
 /// The typed element inside a `ScalarVariable`; the variant name is the element
@@ -177,7 +188,7 @@ pub enum Element {
     },
 }
 
-#[derive(Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ModelStructure {
     #[serde(rename = "Outputs")]
     pub outputs: Unknowns,
@@ -185,7 +196,7 @@ pub struct ModelStructure {
     pub initial_unknowns: Unknowns,
 }
 
-#[derive(Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Unknowns {
     #[serde(rename = "Unknown", default)]
     pub unknowns: Vec<Unknown>,

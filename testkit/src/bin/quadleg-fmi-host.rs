@@ -16,16 +16,13 @@
 //! Numbers are printed with Rust's shortest round-trip form, so a reader gets the
 //! exact doubles back. The host exits 1 when the FMU does something it must not.
 
-use std::cell::RefCell;
 use std::ffi::{CString, c_int, c_void};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use quadleg_fmi::Platform;
-use quadleg_fmi::fmi2::ffi::{
-    CallbackFunctions, Component, ComponentEnvironment, FmiString, FmuState, Status,
-    ValueReference, callbacks_with, types,
-};
+use quadleg_fmi::fmi2::ffi::{CallbackFunctions, Component, FmuState, ValueReference};
+use quadleg_fmi::fmi2::host::{Functions, Library, Log};
 use quadleg_fmi::fmi2::xml::{Element, ModelDescription};
 
 type Result<T = ()> = std::result::Result<T, String>;
@@ -33,34 +30,11 @@ type Result<T = ()> = std::result::Result<T, String>;
 /// The run's length: the nominal path's 3 s at its 1 ms control period.
 const STEPS: usize = 3000;
 
-/// The FMI functions this host calls, resolved from the binary.
-struct Functions {
-    instantiate: types::Instantiate,
-    free: types::FreeInstance,
-    setup: types::SetupExperiment,
-    enter_init: types::Plain,
-    exit_init: types::Plain,
-    terminate: types::Plain,
-    reset: types::Plain,
-    get_real: types::GetReal,
-    get_integer: types::GetInteger,
-    set_real: types::SetReal,
-    set_integer: types::SetInteger,
-    set_string: types::SetString,
-    do_step: types::DoStep,
-    get_state: types::GetFmuState,
-    set_state: types::SetFmuState,
-    free_state: types::FreeFmuState,
-    state_size: types::SerializedFmuStateSize,
-    serialize: types::SerializeFmuState,
-    deserialize: types::DeSerializeFmuState,
-}
-
-/// One unpacked FMU: its description and its binary for this platform.
+/// One unpacked FMU: its description and its binary for this platform, loaded
+/// through the FMI layer's host side, as `quadleg-run` loads it.
 struct Fmu {
     md: ModelDescription,
-    f: Functions,
-    _library: libloading::Library,
+    library: Library,
 }
 
 impl Fmu {
@@ -70,44 +44,14 @@ impl Fmu {
         let md = quadleg_fmi::fmi2::xml::parse(&xml)?;
         let platform = Platform::current().ok_or("no FMU platform for this build")?;
         let binary = dir.join(platform.binary(2, &md.co_simulation.model_identifier));
-        // SAFETY: loading the FMU's library runs its initialisers; the FMU under
-        // test is the code this host exists to run.
-        let library = unsafe { libloading::Library::new(&binary) }
-            .map_err(|e| format!("cannot load {}: {e}", binary.display()))?;
-        fn get<T: Copy>(lib: &libloading::Library, name: &str) -> Result<T> {
-            // SAFETY: each name is an FMI 2.0 function whose C signature is the
-            // type it is read as (`quadleg_fmi::fmi2::ffi::types`).
-            unsafe { lib.get::<T>(name.as_bytes()) }
-                .map(|s| *s)
-                .map_err(|e| format!("no {name}: {e}"))
-        }
-        let l = &library;
-        let f = Functions {
-            instantiate: get(l, "fmi2Instantiate")?,
-            free: get(l, "fmi2FreeInstance")?,
-            setup: get(l, "fmi2SetupExperiment")?,
-            enter_init: get(l, "fmi2EnterInitializationMode")?,
-            exit_init: get(l, "fmi2ExitInitializationMode")?,
-            terminate: get(l, "fmi2Terminate")?,
-            reset: get(l, "fmi2Reset")?,
-            get_real: get(l, "fmi2GetReal")?,
-            get_integer: get(l, "fmi2GetInteger")?,
-            set_real: get(l, "fmi2SetReal")?,
-            set_integer: get(l, "fmi2SetInteger")?,
-            set_string: get(l, "fmi2SetString")?,
-            do_step: get(l, "fmi2DoStep")?,
-            get_state: get(l, "fmi2GetFMUstate")?,
-            set_state: get(l, "fmi2SetFMUstate")?,
-            free_state: get(l, "fmi2FreeFMUstate")?,
-            state_size: get(l, "fmi2SerializedFMUstateSize")?,
-            serialize: get(l, "fmi2SerializeFMUstate")?,
-            deserialize: get(l, "fmi2DeSerializeFMUstate")?,
-        };
-        Ok(Self {
-            md,
-            f,
-            _library: library,
-        })
+        let library = Library::load(&binary).map_err(|e| e.to_string())?;
+        Ok(Self { md, library })
+    }
+
+    /// The binary's functions, called raw: the misuse cases pass wrong arguments
+    /// on purpose.
+    fn f(&self) -> &Functions {
+        &self.library.functions
     }
 
     fn vr(&self, name: &str) -> Result<ValueReference> {
@@ -169,31 +113,17 @@ impl Fmu {
 }
 
 thread_local! {
-    /// What the FMU logged since the last [`take_log`].
-    static LOG: RefCell<Vec<String>> = const { RefCell::new(Vec::new()) };
-}
-
-unsafe extern "C" fn logger(
-    _: ComponentEnvironment,
-    _name: FmiString,
-    status: Status,
-    _category: FmiString,
-    message: FmiString,
-) {
-    // SAFETY: the FMU passes NULL or NUL-terminated strings, valid for the call.
-    let text = |p: FmiString| unsafe { quadleg_fmi::fmi2::ffi::text(p) };
-    LOG.with(|l| {
-        l.borrow_mut()
-            .push(format!("{status:?}: {}", text(message)))
-    });
+    /// What the FMU logged since the last [`take_log`]: every instance of this
+    /// host logs here, through the layer's logger.
+    static LOG: &'static Log = Box::leak(Log::new(10_000));
 }
 
 fn take_log() -> Vec<String> {
-    LOG.with(|l| std::mem::take(&mut *l.borrow_mut()))
+    LOG.with(|l| l.take())
 }
 
 fn callbacks() -> &'static CallbackFunctions {
-    Box::leak(Box::new(callbacks_with(logger, std::ptr::null_mut())))
+    LOG.with(|l| &*Box::leak(Box::new(l.callbacks())))
 }
 
 fn check(status: c_int, what: &str) -> Result {
@@ -210,7 +140,7 @@ fn instance(fmu: &Fmu, name: &str) -> Result<Component> {
     let guid = CString::new(fmu.md.guid.as_str()).map_err(|e| e.to_string())?;
     // SAFETY: valid strings and callbacks that live for the process.
     let c = unsafe {
-        (fmu.f.instantiate)(
+        (fmu.f().instantiate)(
             name.as_ptr(),
             1,
             guid.as_ptr(),
@@ -225,8 +155,11 @@ fn instance(fmu: &Fmu, name: &str) -> Result<Component> {
     }
     // SAFETY: a live instance.
     unsafe {
-        check((fmu.f.setup)(c, 0, 0.0, 0.0, 0, 0.0), "fmi2SetupExperiment")?;
-        check((fmu.f.enter_init)(c), "fmi2EnterInitializationMode")?;
+        check(
+            (fmu.f().setup)(c, 0, 0.0, 0.0, 0, 0.0),
+            "fmi2SetupExperiment",
+        )?;
+        check((fmu.f().enter_init)(c), "fmi2EnterInitializationMode")?;
     }
     Ok(c)
 }
@@ -234,13 +167,13 @@ fn instance(fmu: &Fmu, name: &str) -> Result<Component> {
 fn set_int(fmu: &Fmu, c: Component, name: &str, value: i32) -> Result {
     let vr = fmu.vr(name)?;
     // SAFETY: a live instance and one-element arrays.
-    check(unsafe { (fmu.f.set_integer)(c, &vr, 1, &value) }, name)
+    check(unsafe { (fmu.f().set_integer)(c, &vr, 1, &value) }, name)
 }
 
 fn set_reals(fmu: &Fmu, c: Component, vrs: &[ValueReference], values: &[f64]) -> Result {
     check(
         // SAFETY: a live instance and arrays of the stated length.
-        unsafe { (fmu.f.set_real)(c, vrs.as_ptr(), vrs.len(), values.as_ptr()) },
+        unsafe { (fmu.f().set_real)(c, vrs.as_ptr(), vrs.len(), values.as_ptr()) },
         "fmi2SetReal",
     )
 }
@@ -249,7 +182,7 @@ fn get_reals(fmu: &Fmu, c: Component, vrs: &[ValueReference]) -> Result<Vec<f64>
     let mut out = vec![f64::NAN; vrs.len()];
     check(
         // SAFETY: a live instance and arrays of the stated length.
-        unsafe { (fmu.f.get_real)(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) },
+        unsafe { (fmu.f().get_real)(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) },
         "fmi2GetReal",
     )?;
     Ok(out)
@@ -258,7 +191,7 @@ fn get_reals(fmu: &Fmu, c: Component, vrs: &[ValueReference]) -> Result<Vec<f64>
 fn step(fmu: &Fmu, c: Component, k: usize, h: f64) -> Result {
     check(
         // SAFETY: a live instance.
-        unsafe { (fmu.f.do_step)(c, k as f64 * h, h, 1) },
+        unsafe { (fmu.f().do_step)(c, k as f64 * h, h, 1) },
         "fmi2DoStep",
     )
 }
@@ -282,7 +215,7 @@ fn run(dir: &Path, controller: &str, shm_leg: Option<&str>) -> Result {
         let leg = CString::new(leg).map_err(|e| e.to_string())?;
         check(
             // SAFETY: a live instance and a one-element array of a C string.
-            unsafe { (fmu.f.set_string)(c, &vr, 1, &leg.as_ptr()) },
+            unsafe { (fmu.f().set_string)(c, &vr, 1, &leg.as_ptr()) },
             "fmi2SetString",
         )?;
     }
@@ -292,13 +225,13 @@ fn run(dir: &Path, controller: &str, shm_leg: Option<&str>) -> Result {
     let mut read = [0];
     check(
         // SAFETY: a live instance and one-element arrays.
-        unsafe { (fmu.f.get_integer)(c, ints.as_ptr(), 1, read.as_mut_ptr()) },
+        unsafe { (fmu.f().get_integer)(c, ints.as_ptr(), 1, read.as_mut_ptr()) },
         "fmi2GetInteger",
     )?;
     println!("controller {controller} {}", read[0]);
     check(
         // SAFETY: a live instance.
-        unsafe { (fmu.f.exit_init)(c) },
+        unsafe { (fmu.f().exit_init)(c) },
         "fmi2ExitInitializationMode",
     )?;
     let outputs = fmu.outputs();
@@ -323,14 +256,14 @@ fn run(dir: &Path, controller: &str, shm_leg: Option<&str>) -> Result {
         // The plant process holds the state: no FMU state to restore.
         // SAFETY: a live instance, freed once.
         unsafe {
-            check((fmu.f.terminate)(c), "fmi2Terminate")?;
-            (fmu.f.free)(c);
+            check((fmu.f().terminate)(c), "fmi2Terminate")?;
+            (fmu.f().free)(c);
         }
         println!("freed");
         return Ok(());
     }
     // SAFETY: a live instance and the state it owns.
-    check(unsafe { (fmu.f.set_state)(c, saved) }, "fmi2SetFMUstate")?;
+    check(unsafe { (fmu.f().set_state)(c, saved) }, "fmi2SetFMUstate")?;
     for (i, k) in (half..STEPS).enumerate() {
         step(&fmu, c, k, h)?;
         if get_reals(&fmu, c, &vrs)? != second_half[i] {
@@ -340,9 +273,9 @@ fn run(dir: &Path, controller: &str, shm_leg: Option<&str>) -> Result {
     println!("state restored: steps {half}..{STEPS} again, bit for bit");
     // SAFETY: the state and instance are live and freed once.
     unsafe {
-        check((fmu.f.free_state)(c, &mut saved), "fmi2FreeFMUstate")?;
-        check((fmu.f.terminate)(c), "fmi2Terminate")?;
-        (fmu.f.free)(c);
+        check((fmu.f().free_state)(c, &mut saved), "fmi2FreeFMUstate")?;
+        check((fmu.f().terminate)(c), "fmi2Terminate")?;
+        (fmu.f().free)(c);
     }
     println!("freed");
     Ok(())
@@ -355,20 +288,20 @@ fn save_through_bytes(fmu: &Fmu, c: Component) -> Result<FmuState> {
     let mut size = 0usize;
     // SAFETY: a live instance, valid out-pointers and a buffer of `size` bytes.
     unsafe {
-        check((fmu.f.get_state)(c, &mut state), "fmi2GetFMUstate")?;
+        check((fmu.f().get_state)(c, &mut state), "fmi2GetFMUstate")?;
         check(
-            (fmu.f.state_size)(c, state, &mut size),
+            (fmu.f().state_size)(c, state, &mut size),
             "fmi2SerializedFMUstateSize",
         )?;
         let mut bytes = vec![0 as std::ffi::c_char; size];
         check(
-            (fmu.f.serialize)(c, state, bytes.as_mut_ptr(), size),
+            (fmu.f().serialize)(c, state, bytes.as_mut_ptr(), size),
             "fmi2SerializeFMUstate",
         )?;
-        check((fmu.f.free_state)(c, &mut state), "fmi2FreeFMUstate")?;
+        check((fmu.f().free_state)(c, &mut state), "fmi2FreeFMUstate")?;
         let mut back: FmuState = std::ptr::null_mut();
         check(
-            (fmu.f.deserialize)(c, bytes.as_ptr(), size, &mut back),
+            (fmu.f().deserialize)(c, bytes.as_ptr(), size, &mut back),
             "fmi2DeSerializeFMUstate",
         )?;
         println!("state serialized: {size} bytes");
@@ -407,10 +340,10 @@ fn system(controller_dir: &Path, plant_dir: &Path, controller: &str) -> Result {
     // SAFETY: live instances.
     unsafe {
         check(
-            (ctrl.f.exit_init)(c),
+            (ctrl.f().exit_init)(c),
             "controller fmi2ExitInitializationMode",
         )?;
-        check((plant.f.exit_init)(p), "plant fmi2ExitInitializationMode")?;
+        check((plant.f().exit_init)(p), "plant fmi2ExitInitializationMode")?;
     }
     for k in 0..STEPS {
         let x = get_reals(&plant, p, &state)?;
@@ -425,8 +358,8 @@ fn system(controller_dir: &Path, plant_dir: &Path, controller: &str) -> Result {
     line("metrics", &get_reals(&ctrl, c, &metrics)?);
     // SAFETY: live instances, freed once.
     unsafe {
-        (ctrl.f.free)(c);
-        (plant.f.free)(p);
+        (ctrl.f().free)(c);
+        (plant.f().free)(p);
     }
     println!("freed");
     Ok(())
@@ -437,7 +370,7 @@ fn system(controller_dir: &Path, plant_dir: &Path, controller: &str) -> Result {
 /// statuses it got and what the FMU logged; the instance must live on after each.
 fn misuse(dir: &Path) -> Result {
     let fmu = Fmu::load(dir)?;
-    let f = &fmu.f;
+    let f = fmu.f();
     let h = fmu.real_start("control_period")?;
     let rmse = fmu.vr("rmse_norm")?;
     let report = |case: &str, statuses: &[c_int]| {
