@@ -116,10 +116,20 @@ impl Toolchain {
         };
         let mut cmd = if self.platform == Platform::X86_64Windows {
             let mut cmd = Command::new(&cargo);
-            cmd.arg(subcommand).arg("--target").arg(triple).env(
-                "CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER",
-                "x86_64-w64-mingw32-gcc",
-            );
+            cmd.arg(subcommand)
+                .arg("--target")
+                .arg(triple)
+                .env(
+                    "CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER",
+                    "x86_64-w64-mingw32-gcc",
+                )
+                // GNU ld stamps a PE file with the time it was linked (the COFF
+                // header and the export table): without it, one commit links to
+                // the same DLL from any clone (`cargo xtask dist --check`).
+                .env(
+                    "CARGO_TARGET_X86_64_PC_WINDOWS_GNU_RUSTFLAGS",
+                    "-C link-arg=-Wl,--no-insert-timestamp",
+                );
             cmd
         } else {
             // cargo-zigbuild runs cargo ($CARGO) with zig as the linker, for the
