@@ -29,9 +29,11 @@ commands:
           QuadLegSystem.ssp, each with x86_64-linux, aarch64-linux and
           x86_64-windows binaries (installs the cross toolchain on first use)
   fmu --host-only  the same with this machine's binary only, for quick local work
-  dist [--out DIR] [--host-only]  the release in dist/ (docs/deploy.md): the FMUs
-          and the SSP, a robot bundle per Linux target (x86-64, aarch64), the
-          wheel, the licences, manifest.json and SHA256SUMS
+  dist    the release in dist/ (docs/deploy.md): the FMUs and the SSP, a robot
+          bundle per Linux target (x86-64, aarch64), the wheel, the licences,
+          manifest.json and SHA256SUMS
+  dist --host-only  the same with this machine's robot bundle only
+  dist --out DIR    the release in DIR instead (with --host-only too)
   dist --check  the whole release twice, from this clone and from a clone in
           another directory; their SHA256SUMS must agree; then the release's
           tests (not part of `test`: two builds and the aarch64 bridge)
@@ -525,13 +527,19 @@ fn dist_check(out: &Path) -> Result {
         .args(["checkout", "--quiet", &commit.id])
         .current_dir(&clone))?;
     let second = target.join("dist-check").join("dist");
-    run(
+    let built = run(
         Command::new(env::var_os("CARGO").unwrap_or_else(|| "cargo".into()))
             .args(["xtask", "dist", "--out"])
             .arg(&second)
             .current_dir(&clone)
             .env("CARGO_TARGET_DIR", &target),
-    )?;
+    );
+    // The clone's build left its sources in the shared target's fingerprints
+    // (as paths under the target directory): while they exist, cargo would take
+    // this clone's files for the workspace's and miss its edits. Without them,
+    // it rebuilds what they named.
+    fs::remove_dir_all(&clone).map_err(|e| format!("{}: {e}", clone.display()))?;
+    built?;
     let sums = |dir: &Path| {
         fs::read_to_string(dir.join("SHA256SUMS")).map_err(|e| format!("{}: {e}", dir.display()))
     };
