@@ -125,7 +125,9 @@ impl Toolchain {
                 )
                 // GNU ld stamps a PE file with the time it was linked (the COFF
                 // header and the export table): without it, one commit links to
-                // the same DLL from any clone (`cargo xtask dist --check`).
+                // the same DLL from any clone (`cargo xtask dist --check`). The
+                // strip that follows stamps the header again, with
+                // SOURCE_DATE_EPOCH (package.rs).
                 .env(
                     "CARGO_TARGET_X86_64_PC_WINDOWS_GNU_RUSTFLAGS",
                     "-C link-arg=-Wl,--no-insert-timestamp",

@@ -283,7 +283,8 @@ fn strip(platform: Platform, path: &Path) -> Result<Vec<u8>> {
     run(Command::new(tool)
         .args(["--strip-all", "--remove-section=.note.gnu.build-id", "-o"])
         .arg(&stripped)
-        .arg(path))?;
+        .arg(path)
+        .env("SOURCE_DATE_EPOCH", release::source_time().to_string()))?;
     read(&stripped)
 }
 

@@ -157,11 +157,14 @@ fn build_libraries(platform: Platform) -> Result<Vec<PathBuf>> {
                 spec.identifier,
                 platform.library_extension()
             ));
+            // binutils stamps a PE file it writes with the time, or with
+            // SOURCE_DATE_EPOCH: the commit's, so one commit strips to one DLL.
             run(Command::new(strip)
                 .arg("--strip-all")
                 .arg("-o")
                 .arg(&library)
-                .arg(&built))?;
+                .arg(&built)
+                .env("SOURCE_DATE_EPOCH", release::source_time().to_string()))?;
             let bytes = fs::metadata(&library).map_err(|e| e.to_string())?.len() as usize;
             let max = max_library_bytes(platform);
             if bytes > max {
