@@ -210,36 +210,25 @@ def clean_env():
     return env
 
 
-def python_map(python, work, prefix=()):
-    """`python -m quadleg map` of SCENARIO in `work`, with no QUADLEG_FMU: the table."""
+def map_table(argv, work, timeout=1800):
+    """`argv` (a map of SCENARIO written to `work`/map.toml, into `work`/out), run
+    in `work` with no QUADLEG_FMU: its map.csv."""
     (work / "map.toml").write_text(SCENARIO)
-    done = subprocess.run(
-        [*prefix, str(python), "-m", "quadleg", "map", "map.toml", "--out", "out"],
-        cwd=work,
-        env=clean_env(),
-        capture_output=True,
-        text=True,
-        timeout=1800,
-    )
+    done = subprocess.run([*map(str, argv)], cwd=work, env=clean_env(), capture_output=True, text=True, timeout=timeout)
     assert done.returncode == 0, done.stderr[-3000:]
     return (work / "out/map.csv").read_bytes()
+
+
+def python_map(python, work):
+    """`python -m quadleg map` of SCENARIO in `work`: the table."""
+    return map_table([python, "-m", "quadleg", "map", "map.toml", "--out", "out"], work)
 
 
 @pytest.fixture(scope="module")
 def rust_table(bundle, tmp_path_factory):
     """The same map made by the bundle's own `quadleg map`."""
     work = outside("rustmap")
-    (work / "map.toml").write_text(SCENARIO)
-    done = subprocess.run(
-        [str(bundle / "bin/quadleg"), "map", "--scenario", "map.toml", "--out", "out", "--quiet"],
-        cwd=work,
-        env=clean_env(),
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
-    assert done.returncode == 0, done.stderr[-3000:]
-    yield (work / "out/map.csv").read_bytes()
+    yield map_table([bundle / "bin/quadleg", "map", "--scenario", "map.toml", "--out", "out", "--quiet"], work, timeout=600)
     shutil.rmtree(work, ignore_errors=True)
 
 

@@ -15,7 +15,7 @@ use std::process::Command;
 
 use sha2::{Digest, Sha256};
 
-use crate::{Result, cargo, root, run, target_dir};
+use crate::{Result, root, run, target_dir};
 
 /// cargo-about, pinned: installed from crates.io into `target/tools/`.
 const ABOUT_VERSION: &str = "0.9.3";
@@ -147,23 +147,13 @@ pub fn check() -> Result {
 
 /// cargo-about, installed into `target/tools/` when missing or of another version.
 fn install() -> Result<PathBuf> {
-    let prefix = target_dir(&root()).join("tools");
-    let bin = prefix.join("bin").join("cargo-about");
-    let record = fs::read_to_string(prefix.join(".crates.toml")).unwrap_or_default();
-    if bin.is_file() && record.contains(&format!("\"cargo-about {ABOUT_VERSION} ")) {
-        return Ok(bin);
-    }
-    run(cargo()
-        .args([
-            "install",
-            "cargo-about",
-            "--version",
-            ABOUT_VERSION,
-            "--locked",
-            "--features",
-            "cli",
-            "--root",
-        ])
-        .arg(&prefix))?;
-    Ok(bin)
+    crate::cargo_install(
+        "tools",
+        "cargo-about",
+        ABOUT_VERSION,
+        "cargo-about",
+        |cmd| {
+            cmd.args(["--features", "cli"]);
+        },
+    )
 }

@@ -232,6 +232,30 @@ fn no_rebuilds() -> Result {
     Ok(())
 }
 
+/// The binary `bin` of crates.io's `krate` at `version`, installed with `cargo
+/// install --locked` into `target/<dir>/` when missing or of another version;
+/// `configure` adds the install's own options and environment.
+fn cargo_install(
+    dir: &str,
+    krate: &str,
+    version: &str,
+    bin: &str,
+    configure: impl FnOnce(&mut Command),
+) -> Result<PathBuf> {
+    let prefix = target_dir(&root()).join(dir);
+    let path = prefix.join("bin").join(bin);
+    let record = fs::read_to_string(prefix.join(".crates.toml")).unwrap_or_default();
+    if path.is_file() && record.contains(&format!("\"{krate} {version} ")) {
+        return Ok(path);
+    }
+    let mut cmd = cargo();
+    cmd.args(["install", krate, "--version", version, "--locked", "--root"])
+        .arg(&prefix);
+    configure(&mut cmd);
+    run(&mut cmd)?;
+    Ok(path)
+}
+
 /// Runs cargo with `args` and returns its stderr, where it logs what it compiles.
 fn cargo_log(args: &[&str]) -> Result<String> {
     let shown = format!("cargo {}", args.join(" "));

@@ -8,38 +8,23 @@
 //! optimisation or debug info. Both choices and their build times are in
 //! docs/telemetry.md.
 
-use std::fs;
 use std::path::PathBuf;
 
-use crate::target_dir;
-use crate::{Result, cargo, root, run};
+use crate::Result;
 
 /// The bridge's own zenoh version (bridge/Cargo.toml).
 const VERSION: &str = "1.10.2";
 
 /// The installed `zenohd`, installed first when missing or of another version.
 pub fn install() -> Result<PathBuf> {
-    let prefix = target_dir(&root()).join("zenohd");
-    let bin = prefix.join("bin").join("zenohd");
-    let record = fs::read_to_string(prefix.join(".crates.toml")).unwrap_or_default();
-    if bin.is_file() && record.contains(&format!("\"zenohd {VERSION} ")) {
-        return Ok(bin);
-    }
-    run(cargo()
-        .args([
-            "install",
-            "zenohd",
-            "--version",
-            VERSION,
-            "--locked",
+    crate::cargo_install("zenohd", "zenohd", VERSION, "zenohd", |cmd| {
+        cmd.args([
             "--debug",
             "--no-default-features",
             "--features",
             "zenoh/transport_tcp,zenoh/transport_tls",
-            "--root",
         ])
-        .arg(&prefix)
         .env("CARGO_PROFILE_DEV_DEBUG", "0")
-        .env("CARGO_PROFILE_DEV_INCREMENTAL", "false"))?;
-    Ok(bin)
+        .env("CARGO_PROFILE_DEV_INCREMENTAL", "false");
+    })
 }
