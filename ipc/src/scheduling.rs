@@ -1,6 +1,6 @@
 //! The operating system's real-time tools, for the real-time plant and the
 //! runner: one clock (CLOCK_MONOTONIC, in ns), absolute sleeps, SCHED_FIFO, CPU
-//! affinity and locked memory. Each request the OS refuses is an error to report
+//! affinity, locked memory and shallow idle states. Each request the OS refuses is an error to report
 //! once, never a reason to stop.
 //!
 //! They are Linux's. Elsewhere (the FMUs' Windows build) the clock is the
@@ -28,6 +28,8 @@ pub enum Request {
     LockMemory,
     /// A timer slack of 1 ns.
     TimerSlack,
+    /// No idle state slower to leave than this many µs (`/dev/cpu_dma_latency`).
+    IdleLatency(i32),
 }
 
 impl core::fmt::Display for Request {
@@ -37,6 +39,7 @@ impl core::fmt::Display for Request {
             Request::Cpu(cpu) => write!(f, "CPU affinity {cpu}"),
             Request::LockMemory => f.write_str("mlockall"),
             Request::TimerSlack => f.write_str("timer slack"),
+            Request::IdleLatency(us) => write!(f, "idle latency {us} µs"),
         }
     }
 }
@@ -70,7 +73,7 @@ pub struct Granted {
 }
 
 /// Asks for a tight timer slack, and for SCHED_FIFO `priority` with locked memory
-/// and CPU `cpu` when given. Each refusal is said once on stderr after `who`, and
+/// and no deep idle state (as cyclictest does) and CPU `cpu` when given. Each refusal is said once on stderr after `who`, and
 /// the caller runs on without it.
 pub fn request(who: &str, priority: Option<i32>, cpu: Option<usize>) -> Granted {
     let mut out = Granted::default();
@@ -81,13 +84,17 @@ pub fn request(who: &str, priority: Option<i32>, cpu: Option<usize>) -> Granted 
             out.refused.push(e.to_string());
         }
     };
+    // The CPU first: mlockall faults in every mapped page, a long stretch in the
+    // kernel that, unpinned and at SCHED_FIFO, could land on another loop's CPU
+    // (measured: the plant woke 0.2 ms late while a runner started).
+    if let Some(cpu) = cpu {
+        try_(format!("CPU {cpu}"), pin_to(cpu));
+    }
     try_("timer slack 1 ns".into(), tight_timer_slack());
     if let Some(p) = priority {
         try_(format!("SCHED_FIFO {p}"), set_fifo(p));
         try_("mlockall".into(), lock_memory());
-    }
-    if let Some(cpu) = cpu {
-        try_(format!("CPU {cpu}"), pin_to(cpu));
+        try_("idle latency 0 µs".into(), hold_idle_latency(0));
     }
     out
 }

@@ -7,8 +7,7 @@ use super::{Refused, Request};
 use std::time::{Duration, Instant};
 
 /// Why a request is refused here.
-const NOT_LINUX: &str =
-    "needs Linux (SCHED_FIFO, mlockall, sched_setaffinity and PR_SET_TIMERSLACK are Linux calls)";
+const NOT_LINUX: &str = "needs Linux (SCHED_FIFO, mlockall, sched_setaffinity, PR_SET_TIMERSLACK and /dev/cpu_dma_latency are Linux's)";
 
 /// Monotonic ns since this process first asked. Not comparable between
 /// processes, unlike Linux's CLOCK_MONOTONIC: protocol 2 needs Linux.
@@ -54,4 +53,8 @@ pub fn lock_memory() -> Result<(), Refused> {
 
 pub fn tight_timer_slack() -> Result<(), Refused> {
     refused(Request::TimerSlack)
+}
+
+pub fn hold_idle_latency(us: i32) -> Result<(), Refused> {
+    refused(Request::IdleLatency(us))
 }

@@ -1,5 +1,9 @@
 //! Linux's real-time calls.
 
+use std::fs::File;
+use std::io::Write;
+use std::sync::Mutex;
+
 use super::{Refused, Request};
 
 /// CLOCK_MONOTONIC, ns: the one time base of protocol 2.
@@ -101,5 +105,54 @@ pub fn tight_timer_slack() -> Result<(), Refused> {
         Ok(())
     } else {
         Err(Refused::last_os_error(Request::TimerSlack))
+    }
+}
+
+/// Keeps every CPU out of idle states that take longer than `us` µs to leave,
+/// for the rest of the process: a CPU in a deep C-state wakes the loop later.
+/// The kernel holds the request while `/dev/cpu_dma_latency` stays open, so the
+/// file is kept open here; a later call replaces the value.
+pub fn hold_idle_latency(us: i32) -> Result<(), Refused> {
+    static HELD: Mutex<Option<File>> = Mutex::new(None);
+    let refused = |e: std::io::Error| Refused {
+        request: Request::IdleLatency(us),
+        reason: e.to_string(),
+    };
+    let mut held = HELD.lock().unwrap_or_else(|p| p.into_inner());
+    let mut file = match held.take() {
+        Some(f) => f,
+        None => File::options()
+            .write(true)
+            .open("/dev/cpu_dma_latency")
+            .map_err(refused)?,
+    };
+    // The device takes the value as a native-endian i32.
+    file.write_all(&us.to_ne_bytes()).map_err(refused)?;
+    *held = Some(file);
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The kernel's current target, the smallest of every open request.
+    fn target_us() -> Option<i32> {
+        let bytes = std::fs::read("/dev/cpu_dma_latency").ok()?;
+        Some(i32::from_ne_bytes(bytes.get(..4)?.try_into().ok()?))
+    }
+
+    #[test]
+    fn an_idle_latency_request_holds_until_the_process_ends() {
+        match hold_idle_latency(1234) {
+            // The default target is 2 000 s; the held request lowers it, and a
+            // second call replaces the value on the same open file.
+            Ok(()) => {
+                assert!(target_us().is_some_and(|t| t <= 1234), "{:?}", target_us());
+                hold_idle_latency(0).unwrap();
+                assert_eq!(target_us(), Some(0));
+            }
+            Err(e) => assert_eq!(e.request, Request::IdleLatency(1234), "{e}"),
+        }
     }
 }
