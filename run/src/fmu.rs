@@ -1,4 +1,5 @@
-//! Loading a co-simulation FMU: the archive unpacked into a private directory,
+//! Loading a co-simulation FMU: the parts the runner uses unpacked into a private
+//! directory and written to disk before the loop starts,
 //! `modelDescription.xml` read with the FMI layer's own description types (the
 //! ones its generator writes), and the binary loaded through the layer's host
 //! side (`quadleg_fmi::fmi2::host`), which the test kit's FMI host uses too.
@@ -84,8 +85,21 @@ impl From<CallError> for FmuError {
     }
 }
 
-/// Unpacks `archive` into `dir`, refusing entries that would land outside it.
-fn unpack(archive: &Path, dir: &Path) -> Result<(), FmuError> {
+/// Whether the runner uses the entry at `rel`: the description, the binaries of
+/// its platform's `folder`, and the resources the instance is pointed to.
+/// Other platforms' binaries and the documentation stay in the archive.
+fn used(rel: &Path, folder: &str) -> bool {
+    rel == Path::new("modelDescription.xml")
+        || rel.starts_with(Path::new("binaries").join(folder))
+        || rel.starts_with("resources")
+}
+
+/// Unpacks the entries of `archive` the runner uses into `dir`, refusing any
+/// entry that would land outside it. Each file is synced: its pages, left dirty,
+/// would be written back during the loop by a kernel worker that a
+/// non-preemptible kernel lets hold a loop's CPU (measured: 0.3–0.6 ms, then
+/// missed deadlines; docs/realtime.md).
+fn unpack(archive: &Path, dir: &Path, folder: &str) -> Result<(), FmuError> {
     let file = std::fs::File::open(archive).map_err(|source| FmuError::Open {
         path: archive.into(),
         source,
@@ -108,6 +122,9 @@ fn unpack(archive: &Path, dir: &Path) -> Result<(), FmuError> {
                     .map_or_else(|e| e.to_string(), |n| n.into_owned()),
             });
         };
+        if !used(&rel, folder) {
+            continue;
+        }
         let path = dir.join(rel);
         if entry.is_dir() {
             std::fs::create_dir_all(&path).map_err(|e| failed(&e))?;
@@ -118,6 +135,7 @@ fn unpack(archive: &Path, dir: &Path) -> Result<(), FmuError> {
         }
         let mut out = std::fs::File::create(&path).map_err(|e| failed(&e))?;
         std::io::copy(&mut entry, &mut out).map_err(|e| failed(&e))?;
+        out.sync_all().map_err(|e| failed(&e))?;
     }
     Ok(())
 }
@@ -137,7 +155,9 @@ impl Fmu {
 
     fn load_into(archive: &Path, tmp: tempfile::TempDir) -> Result<Self, FmuError> {
         let dir = tmp.path();
-        unpack(archive, dir)?;
+        // The binary of the platform this runner was built for.
+        let platform = quadleg_fmi::Platform::current().ok_or(FmuError::UnknownPlatform)?;
+        unpack(archive, dir, platform.fmi2_folder())?;
         let described = |detail: String| FmuError::Description {
             path: archive.into(),
             detail,
@@ -152,8 +172,6 @@ impl Fmu {
                 path: archive.into(),
             });
         }
-        // The binary of the platform this runner was built for.
-        let platform = quadleg_fmi::Platform::current().ok_or(FmuError::UnknownPlatform)?;
         let so = dir.join(platform.binary(2, &cs.model_identifier));
         if !so.is_file() {
             return Err(FmuError::NoBinary {

@@ -30,6 +30,11 @@ const STARTUP: Duration = Duration::from_secs(2);
 pub fn run(cli: &Cli, stop: &AtomicBool) -> Result<(), RunError> {
     node::quiet_logs();
     let names = leg_names(cli)?;
+    // Pinned and locked before anything else: the start's long kernel work
+    // (unpacking, mapping, locking pages) then runs on the loop's own CPU, not
+    // on a plant's (measured: the plant woke 0.2–0.6 ms late while a runner
+    // started on its CPU).
+    let setup = realtime_setup(cli);
     let path = match &cli.fmu {
         Some(p) => p.clone(),
         None => crate::locate::default_fmu().map_err(|looked| RunError::NoFmu { looked })?,
@@ -67,7 +72,7 @@ pub fn run(cli: &Cli, stop: &AtomicBool) -> Result<(), RunError> {
         legs.push(ControlledLeg::new(&node, name, slave, &vrs)?);
     }
     let mut stats = Stats {
-        setup: realtime_setup(cli),
+        setup,
         ..Stats::default()
     };
     // A failed run still reports what it measured, and sends the safe command.

@@ -340,8 +340,28 @@ fn late_commands_are_counted_the_last_command_is_held_and_the_run_goes_on() {
         counted >= seen,
         "and every miss its states show up to tick 301"
     );
+    // The table tells a user with misses where to look.
+    assert!(
+        stderr(&o).contains("`quadleg-run --check` names what this machine lacks"),
+        "{}",
+        stderr(&o)
+    );
     let _ = std::fs::remove_file(stats);
     let _ = std::fs::remove_file(tr);
+}
+
+/// Every file under `dir`.
+fn walk(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
+    let mut out = Vec::new();
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.is_dir() {
+            out.extend(walk(&p));
+        } else {
+            out.push(p);
+        }
+    }
+    out
 }
 
 #[test]
@@ -410,6 +430,23 @@ fn a_killed_runner_trips_the_watchdog_within_its_window_and_the_leg_is_damped() 
     }
     let last = after.last().unwrap();
     assert!(last.q.iter().chain(&last.qd).all(|x| x.is_finite()));
+    // What the killed runner left: only the parts of the FMU it uses.
+    let [unpacked] = &std::fs::read_dir(&tmp)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect::<Vec<_>>()[..]
+    else {
+        panic!("one unpacked FMU in {}", tmp.display());
+    };
+    let mut files: Vec<String> = walk(unpacked)
+        .iter()
+        .map(|p| p.strip_prefix(unpacked).unwrap().display().to_string())
+        .collect();
+    files.sort();
+    let binary = quadleg_fmi::Platform::current()
+        .unwrap()
+        .binary(2, "QuadLegController");
+    assert_eq!(files, [binary.as_str(), "modelDescription.xml"]);
     let _ = std::fs::remove_dir_all(tmp);
 }
 
