@@ -2,8 +2,9 @@
 //! was found and what to change (docs/deploy.md). A prerequisite the requested
 //! settings need (`--rt-priority` needs the rtprio and memlock limits, `--cpu` an
 //! online CPU, every run its FMU's binary for this platform) makes the check
-//! fail; the others (isolation, the clock source, the governor, RT throttling)
-//! are advice, since a run works without them, only with later wake-ups.
+//! fail; the others (isolation, the clock source, the governor, RT throttling,
+//! the kernel's preemption, idle states, kernel threads that hold a CPU) are
+//! advice, since a run works without them, only with later wake-ups.
 
 use std::fmt;
 use std::fs;
@@ -68,7 +69,25 @@ pub struct Machine {
     pub rt_period_us: Option<i64>,
     /// The timer slack the loop gets after setting its own, ns.
     pub timer_slack_ns: Option<u64>,
+    /// The kernel's preemption model (none, voluntary, full, lazy, rt) and where
+    /// it was read; None when no source says.
+    pub preemption: Option<(String, &'static str)>,
+    /// The requested CPU's idle states and their exit latencies, µs (None: no
+    /// cpuidle driver, so an idle CPU just halts).
+    pub idle_states: Option<Vec<(String, u64)>>,
+    /// Whether this process may open /dev/cpu_dma_latency, as `--rt-priority` does.
+    pub idle_latency_writable: bool,
+    /// Kernel threads known to run long without yielding that may run on the
+    /// requested CPU.
+    pub long_kernel_threads: Vec<String>,
+    /// /proc/sys/vm/stat_interval, s: how often every CPU runs vmstat's work.
+    pub vmstat_interval_s: Option<u64>,
 }
+
+/// Kernel threads measured holding a CPU for long stretches: DAMON's monitor
+/// (kdamond.N) ran 0.4–0.9 ms at a time, twice a second, on the machine of
+/// docs/performance.md, and a non-preemptible kernel lets it finish first.
+const LONG_KERNEL_THREADS: [&str; 1] = ["kdamond."];
 
 impl Machine {
     /// Reads this machine's limits, capabilities and kernel settings.
@@ -103,8 +122,98 @@ impl Machine {
                 .and_then(|s| s.parse().ok()),
             rt_period_us: text("/proc/sys/kernel/sched_rt_period_us").and_then(|s| s.parse().ok()),
             timer_slack_ns: timer_slack(),
+            preemption: preemption(),
+            idle_states: cpu.and_then(idle_states),
+            idle_latency_writable: fs::File::options()
+                .write(true)
+                .open("/dev/cpu_dma_latency")
+                .is_ok(),
+            long_kernel_threads: cpu.map(long_kernel_threads).unwrap_or_default(),
+            vmstat_interval_s: text("/proc/sys/vm/stat_interval").and_then(|s| s.parse().ok()),
         }
     }
+}
+
+/// The preemption model, from the most direct source that answers: a PREEMPT_RT
+/// kernel's /sys/kernel/realtime, debugfs (root, no lockdown), the command
+/// line's `preempt=`, then the version string of a kernel built with one model.
+fn preemption() -> Option<(String, &'static str)> {
+    let text = |p: &str| fs::read_to_string(p).ok();
+    if text("/sys/kernel/realtime").is_some_and(|s| s.trim() == "1") {
+        return Some(("rt".into(), "/sys/kernel/realtime"));
+    }
+    if let Some(s) = text("/sys/kernel/debug/sched/preempt") {
+        // "none voluntary (full) lazy": the current model in parentheses.
+        let current = s.split_whitespace().find_map(|w| w.strip_prefix('('));
+        if let Some(m) = current.and_then(|w| w.strip_suffix(')')) {
+            return Some((m.into(), "/sys/kernel/debug/sched/preempt"));
+        }
+    }
+    let cmdline = text("/proc/cmdline").unwrap_or_default();
+    if let Some(m) = cmdline
+        .split_whitespace()
+        .find_map(|w| w.strip_prefix("preempt="))
+    {
+        return Some((m.into(), "the kernel command line"));
+    }
+    let version = text("/proc/sys/kernel/version").unwrap_or_default();
+    if version.contains("PREEMPT_RT") {
+        Some(("rt".into(), "the kernel's version"))
+    } else if version.contains("PREEMPT ") && !version.contains("PREEMPT_DYNAMIC") {
+        Some(("full".into(), "the kernel's version"))
+    } else {
+        None
+    }
+}
+
+/// cpuidle's states of `cpu` with their exit latencies.
+fn idle_states(cpu: usize) -> Option<Vec<(String, u64)>> {
+    let dir = format!("/sys/devices/system/cpu/cpu{cpu}/cpuidle");
+    let mut states: Vec<(usize, String, u64)> = fs::read_dir(&dir)
+        .ok()?
+        .flatten()
+        .filter_map(|e| {
+            let n: usize = e
+                .file_name()
+                .to_str()?
+                .strip_prefix("state")?
+                .parse()
+                .ok()?;
+            let read = |f: &str| fs::read_to_string(e.path().join(f)).ok();
+            let name = read("name")?.trim().to_owned();
+            let latency = read("latency")?.trim().parse().ok()?;
+            Some((n, name, latency))
+        })
+        .collect();
+    states.sort();
+    Some(states.into_iter().map(|(_, n, l)| (n, l)).collect())
+}
+
+/// The threads of [`LONG_KERNEL_THREADS`] whose affinity includes `cpu`.
+fn long_kernel_threads(cpu: usize) -> Vec<String> {
+    let Ok(procs) = fs::read_dir("/proc") else {
+        return Vec::new();
+    };
+    let mut out: Vec<String> = procs
+        .flatten()
+        .filter_map(|e| {
+            let comm = fs::read_to_string(e.path().join("comm")).ok()?;
+            let comm = comm.trim();
+            LONG_KERNEL_THREADS
+                .iter()
+                .any(|k| comm.starts_with(k))
+                .then_some(())?;
+            let status = fs::read_to_string(e.path().join("status")).ok()?;
+            let allowed = status
+                .lines()
+                .find_map(|l| l.strip_prefix("Cpus_allowed_list:"))?;
+            cpu_list(allowed)
+                .contains(&cpu)
+                .then(|| format!("{comm} (pid {})", e.file_name().to_string_lossy()))
+        })
+        .collect();
+    out.sort();
+    out
 }
 
 /// A resource's soft limit; None when unlimited.
@@ -310,6 +419,70 @@ pub fn judge(cli: &Cli, m: &Machine) -> Vec<Finding> {
             }),
         fix: "real-time threads are paused for what is left of each period beyond their budget (50 ms of each second by default): keep --spin-us small, or set kernel.sched_rt_runtime_us = -1 on a machine whose real-time loop is isolated".into(),
     });
+
+    // A kernel that does not preempt its own code lets any kernel thread on the
+    // loop's CPU finish its stretch before a SCHED_FIFO thread that woke runs.
+    let preemptible = m
+        .preemption
+        .as_ref()
+        .is_some_and(|(p, _)| ["full", "lazy", "rt"].contains(&p.as_str()));
+    out.push(Finding {
+        name: "preemption",
+        verdict: ok_or(preemptible, Verdict::Advice),
+        found: m.preemption.as_ref().map_or(
+            "unknown (no /sys/kernel/realtime, readable debugfs, preempt= or PREEMPT in the version)".into(),
+            |(p, from)| format!("{p} (from {from})"),
+        ),
+        fix: "boot with preempt=full (a PREEMPT_DYNAMIC kernel) or use a PREEMPT_RT kernel: without it a kernel thread keeps the CPU until it yields, and the woken loop waits".into(),
+    });
+
+    if let Some(cpu) = cli.cpu {
+        let deepest = m
+            .idle_states
+            .as_ref()
+            .and_then(|s| s.iter().map(|(_, l)| *l).max())
+            .unwrap_or(0);
+        let held = realtime && m.idle_latency_writable;
+        out.push(Finding {
+            name: "idle states",
+            verdict: ok_or(deepest <= 10 || held, Verdict::Advice),
+            found: match &m.idle_states {
+                None => format!("CPU {cpu}: no cpuidle driver, an idle CPU halts (waking it is the firmware's or hypervisor's cost)"),
+                Some(s) => {
+                    let states: Vec<String> =
+                        s.iter().map(|(n, l)| format!("{n} {l} µs")).collect();
+                    let hold = if held {
+                        "; --rt-priority holds /dev/cpu_dma_latency at 0 µs"
+                    } else {
+                        ""
+                    };
+                    format!("CPU {cpu}: {}{hold}", states.join(", "))
+                }
+            },
+            fix: "a CPU in a deep idle state wakes the loop late: run with --rt-priority as a user that may write /dev/cpu_dma_latency (root, or a udev rule giving the quadleg group write access), or disable the states (cpupower idle-set -D 10)".into(),
+        });
+        let holders = !m.long_kernel_threads.is_empty();
+        out.push(Finding {
+            name: "kernel threads",
+            verdict: ok_or(!holders || preemptible, Verdict::Advice),
+            found: if holders {
+                format!("may run on CPU {cpu}: {}", m.long_kernel_threads.join(", "))
+            } else {
+                format!("none known to hold CPU {cpu}")
+            },
+            fix: format!("on a kernel without preemption they delay the loop by their whole stretch (DAMON's kdamond: 0.4–0.9 ms): keep them off CPU {cpu} (`taskset -pc OTHER_CPUS PID`, or isolcpus={cpu} nohz_full={cpu}, which keep unbound kernel threads elsewhere), or stop DAMON if nothing needs it (`echo off > /sys/kernel/mm/damon/admin/kdamonds/N/state`)"),
+        });
+    }
+
+    // vmstat's per-CPU work cannot be moved; it runs once per interval on every
+    // CPU that is not nohz_full, and without preemption the loop waits for it.
+    let vmstat_ok = preemptible || m.vmstat_interval_s.is_none_or(|s| s >= 10);
+    out.push(Finding {
+        name: "vmstat interval",
+        verdict: ok_or(vmstat_ok, Verdict::Advice),
+        found: m.vmstat_interval_s.map_or("unknown".into(), |s| format!("vm.stat_interval = {s} s")),
+        fix: "sysctl vm.stat_interval=10 (or nohz_full= for the loop's CPU): each interval every CPU runs vmstat_update, which held a loop's CPU 0.2–0.6 ms on a kernel without preemption".into(),
+    });
     out
 }
 
@@ -423,6 +596,87 @@ mod tests {
         );
         assert_eq!(
             verdict(&judge(&cli(&["--cpu", "1"]), &m), "CPU isolation"),
+            Verdict::Ok
+        );
+    }
+
+    #[test]
+    fn a_kernel_without_preemption_and_its_long_threads_are_named() {
+        let m = Machine {
+            online: vec![0, 1],
+            preemption: Some(("none".into(), "the kernel command line")),
+            long_kernel_threads: vec!["kdamond.0 (pid 344)".into()],
+            ..Machine::default()
+        };
+        let f = judge(&cli(&["--rt-priority", "80", "--cpu", "0"]), &m);
+        assert_eq!(verdict(&f, "preemption"), Verdict::Advice);
+        assert_eq!(verdict(&f, "kernel threads"), Verdict::Advice);
+        let vmstat = Machine {
+            vmstat_interval_s: Some(1),
+            preemption: m.preemption.clone(),
+            ..Machine::default()
+        };
+        assert_eq!(
+            verdict(&judge(&cli(&[]), &vmstat), "vmstat interval"),
+            Verdict::Advice
+        );
+        let threads = f.iter().find(|f| f.name == "kernel threads").unwrap();
+        assert!(threads.found.contains("kdamond.0"), "{}", threads.found);
+        assert!(threads.fix.contains("nohz_full=0"), "{}", threads.fix);
+        // A preemptible kernel runs the loop first: the same threads are harmless.
+        let full = Machine {
+            preemption: Some(("full".into(), "/sys/kernel/debug/sched/preempt")),
+            ..m
+        };
+        let f = judge(&cli(&["--rt-priority", "80", "--cpu", "0"]), &full);
+        assert_eq!(verdict(&f, "preemption"), Verdict::Ok);
+        assert_eq!(verdict(&f, "kernel threads"), Verdict::Ok);
+        let vmstat = Machine {
+            vmstat_interval_s: Some(1),
+            preemption: full.preemption.clone(),
+            ..Machine::default()
+        };
+        assert_eq!(
+            verdict(&judge(&cli(&[]), &vmstat), "vmstat interval"),
+            Verdict::Ok
+        );
+        // An unknown model is advice, never a failure.
+        let unknown = Machine {
+            preemption: None,
+            ..full
+        };
+        assert_eq!(
+            verdict(&judge(&cli(&[]), &unknown), "preemption"),
+            Verdict::Advice
+        );
+    }
+
+    #[test]
+    fn deep_idle_states_are_advice_unless_the_loop_can_hold_them_off() {
+        let deep = Machine {
+            online: vec![0],
+            idle_states: Some(vec![("POLL".into(), 0), ("C6".into(), 133)]),
+            ..Machine::default()
+        };
+        let rt = cli(&["--rt-priority", "80", "--cpu", "0"]);
+        assert_eq!(verdict(&judge(&rt, &deep), "idle states"), Verdict::Advice);
+        let writable = Machine {
+            idle_latency_writable: true,
+            ..deep
+        };
+        let f = judge(&rt, &writable);
+        assert_eq!(verdict(&f, "idle states"), Verdict::Ok);
+        // Without --rt-priority nothing holds them off.
+        assert_eq!(
+            verdict(&judge(&cli(&["--cpu", "0"]), &writable), "idle states"),
+            Verdict::Advice
+        );
+        let none = Machine {
+            idle_states: None,
+            ..writable
+        };
+        assert_eq!(
+            verdict(&judge(&cli(&["--cpu", "0"]), &none), "idle states"),
             Verdict::Ok
         );
     }

@@ -133,6 +133,9 @@ impl Stats {
                 l.leg, l.misses, l.saturations, l.rmse[0], l.rmse[1], l.rmse[2], l.rmse_norm, l.energy
             ));
         }
+        if self.misses() > 0 {
+            s.push_str("  misses: `quadleg-run --check` names what this machine lacks; docs/deploy.md, \"Finding late wake-ups\", shows how to trace them\n");
+        }
         s
     }
 
