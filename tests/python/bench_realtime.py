@@ -1,6 +1,13 @@
 """Benchmark of the real-time path, run by `cargo xtask bench`; not a test.
 
-In one run, on this machine, idle and then with `stress-ng --cpu 2` beside it:
+First, real time as deployed, measured as a user would (`python3
+tests/python/bench_realtime.py deployed` runs only this): QUADLEG_RT_ROUNDS
+rounds (5) of cyclictest for 3 s on both cores (one thread per core, the
+runner's period and priority), then docs/deploy.md's 3-s run, then cyclictest
+again; never at the same time. Where tracefs is writable, each round is traced
+and every late wake-up and late period is given its cause (rt_trace.py).
+
+Then, in one run, on this machine, idle and then with `stress-ng --cpu 2` beside it:
 
 1. the floor: cyclictest at the runner's period, priority, CPU and duration;
 2. quadleg-run with 1 leg and with 4 legs against quadleg-plant --real-time:
@@ -13,6 +20,7 @@ docs/figures/realtime_latency.png.
 
 QUADLEG_RT_SECONDS sets the duration of each measured run (60 by default)."""
 
+import contextlib
 import json
 import os
 import re
@@ -23,9 +31,11 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
+import rt_trace  # noqa: E402
 from conftest import PLANT, ROOT, RUN, unique_leg  # noqa: E402
 
 SECONDS = int(os.environ.get("QUADLEG_RT_SECONDS", "60"))
+ROUNDS = int(os.environ.get("QUADLEG_RT_ROUNDS", "5"))
 PRIORITY, RUNNER_CPU, PLANT_CPU = 80, 0, 1
 DEADLINE_US = 500  # the plant's default, T/2 at 1 kHz
 # The runner's real-time configuration besides priority and CPU: wake 100 µs early
@@ -35,37 +45,39 @@ OUT = ROOT / "target/bench-realtime.json"
 FIGURE = ROOT / "docs/figures/realtime_latency.png"
 
 
-def cyclictest(seconds):
-    """cyclictest at 1 kHz, SCHED_FIFO PRIORITY on RUNNER_CPU: percentiles from its
-    1-µs histogram, and the wake-ups later than the plant's deadline."""
+def cyclictest(seconds, cpus=(RUNNER_CPU,)):
+    """cyclictest at 1 kHz, SCHED_FIFO PRIORITY, one thread on each of `cpus`:
+    per CPU, percentiles from its 1-µs histogram and the wake-ups later than the
+    plant's deadline. One CPU gives its dict, several a list."""
     r = subprocess.run(
-        ["cyclictest", "-m", "-q", "-p", str(PRIORITY), "-i", "1000", "-t", "1", "-a", str(RUNNER_CPU),
-         "-D", f"{seconds}s", "-h", "20000"],
+        ["cyclictest", "-m", "-q", "-p", str(PRIORITY), "-i", "1000", "-t", str(len(cpus)),
+         "-a", ",".join(map(str, cpus)), "-D", f"{seconds}s", "-h", "20000"],
         capture_output=True, text=True, check=True,
     )
-    hist = {}
-    overflow = 0
+    hists = [{} for _ in cpus]
     for line in r.stdout.splitlines():
-        m = re.match(r"^(\d+)\s+(\d+)$", line.strip())
-        if m:
-            hist[int(m.group(1))] = int(m.group(2))
-        m = re.match(r"# Histogram Overflows:\s+(\d+)", line)
-        if m:
-            overflow = int(m.group(1))
-    mx = int(re.search(r"# Max Latencies:\s+(\d+)", r.stdout).group(1))
-    n = sum(hist.values()) + overflow
+        cols = line.split()
+        if len(cols) == len(cpus) + 1 and all(c.isdigit() for c in cols):
+            for h, c in zip(hists, cols[1:]):
+                h[int(cols[0])] = int(c)
+    overflow = [int(x) for x in re.search(r"# Histogram Overflows:\s+(.*)", r.stdout).group(1).split()]
+    mx = [int(x) for x in re.search(r"# Max Latencies:\s+(.*)", r.stdout).group(1).split()]
+    out = []
+    for hist, over, top in zip(hists, overflow, mx):
+        n = sum(hist.values()) + over
 
-    def pct(q):
-        need, seen = q * n, 0
-        for us in sorted(hist):
-            seen += hist[us]
-            if seen >= need:
-                return float(us)
-        return float(mx)
+        def pct(q, hist=hist, n=n, top=top):
+            need, seen = q * n, 0
+            for us in sorted(hist):
+                seen += hist[us]
+                if seen >= need:
+                    return float(us)
+            return float(top)
 
-    late = sum(c for us, c in hist.items() if us > DEADLINE_US) + overflow
-    return {"count": n, "p50": pct(0.5), "p99": pct(0.99), "p999": pct(0.999), "max": float(mx),
-            "later_than_deadline": late, "histogram": sorted(hist.items())}
+        late = sum(c for us, c in hist.items() if us > DEADLINE_US) + over
+        out.append({"count": n, "p50": pct(0.5), "p99": pct(0.99), "p999": pct(0.999), "max": float(top),
+                    "later_than_deadline": late, "histogram": sorted(hist.items())})
+    return out[0] if len(cpus) == 1 else out
 
 
 def runner(legs, seconds, *extra):
@@ -88,6 +100,67 @@ def runner(legs, seconds, *extra):
     stats.unlink()
     s["plant_log"] = plant_log.strip().splitlines()
     return s
+
+
+def deployed_round():
+    """cyclictest on both cores, the run, cyclictest again; traced when allowed."""
+    traced = rt_trace.available()
+    with rt_trace.recording() if traced else contextlib.nullcontext() as trace:
+        before = cyclictest(3, (RUNNER_CPU, PLANT_CPU))
+        run = runner(1, 3, *RECOMMENDED)
+        after = cyclictest(3, (RUNNER_CPU, PLANT_CPU))
+    out = {"before": before, "run": run, "after": after}
+    if traced:
+        out["causes"] = rt_trace.explain(rt_trace.parse(trace.text),
+                                         ["quadleg-run", "quadleg-plant", "cyclictest"])
+    floor = (before[0]["p99"] + after[0]["p99"]) / 2
+    late = sum(c["later_than_deadline"] for c in before + after) / 2
+    out["ratio"] = run["wake_latency_us"]["p99"] / max(floor, 1.0)
+    out["late_wakeups_per_run"] = late
+    out["met"] = out["ratio"] <= 1.5 and run["misses"] <= late
+    return out
+
+
+def deployed():
+    """The protocol of the module's first paragraph, ROUNDS times."""
+    print(f"## Real time as deployed: {ROUNDS} rounds of cyclictest 3 s (CPUs {RUNNER_CPU},{PLANT_CPU}), "
+          f"the run 3 s (1 leg, {' '.join(RECOMMENDED)}), cyclictest 3 s\n")
+    print("| round | cyclictest before: p99 CPU 0 / 1, > 500 µs | the run: wake-up p99, max | misses | "
+          "cyclictest after: p99 CPU 0 / 1, > 500 µs | p99 / cyclictest's | goals |")
+    print("|---|---|---|---|---|---|---|")
+    rounds = []
+    for i in range(ROUNDS):
+        r = deployed_round()
+        rounds.append(r)
+        b, a, w = r["before"], r["after"], r["run"]["wake_latency_us"]
+
+        def cyc(c):
+            return f"{c[0]['p99']:.0f} / {c[1]['p99']:.0f}, {c[0]['later_than_deadline'] + c[1]['later_than_deadline']}"
+        print(f"| {i + 1} | {cyc(b)} | {w['p99']:.1f}, {w['max']:.0f} | {r['run']['misses']} | {cyc(a)} | "
+              f"{r['ratio']:.2f} | {'met' if r['met'] else 'NOT met'} |")
+    causes = {}
+    for r in rounds:
+        for thread, c in r.get("causes", {}).get("late", {}).items():
+            for why, n in c.items():
+                causes.setdefault(thread, {}).setdefault(why, 0)
+                causes[thread][why] += n
+    if causes:
+        print("\nWake-ups later than 200 µs, by cause (every round):\n")
+        for thread, c in causes.items():
+            for why, n in sorted(c.items(), key=lambda x: -x[1]):
+                print(f"- {thread}: {n}, {why}")
+        print("\nPeriods whose command the runner finished after the deadline:\n")
+        for i, r in enumerate(rounds):
+            for p in r["causes"]["late_periods"]:
+                print(f"- round {i + 1}, done {p['done_after_us']:.0f} µs after the period's start: {p['why']}")
+        faults = [r["causes"]["user_page_faults"] for r in rounds]
+        print(f"\nUser page faults inside the loops: {faults}")
+    met = sum(r["met"] for r in rounds)
+    misses = sum(r["run"]["misses"] for r in rounds)
+    late = sum(r["late_wakeups_per_run"] for r in rounds)
+    print(f"\nGoals met in {met} of {len(rounds)} rounds; {misses} misses in all, against {late:g} "
+          "cyclictest wake-ups later than 500 µs in all (per round, the mean of before and after, both cores)")
+    return rounds
 
 
 def row(name, t):
@@ -146,6 +219,10 @@ def plot(results):
 def main():
     for tool in ["cyclictest", "stress-ng"]:
         assert subprocess.run(["which", tool], capture_output=True).returncode == 0, f"{tool} is missing (apt-get install rt-tests stress-ng)"
+    rounds = deployed()
+    if sys.argv[1:] == ["deployed"]:
+        OUT.write_text(json.dumps({"deployed": rounds}, indent=1))
+        return
     print("## Waiting for the state: absolute deadline or arrival event (idle, 1 leg, 10 s each)\n")
     print("| wake | wake-up p50 | p99 | command latency p50 | p99 | misses |\n|---|---|---|---|---|---|")
     waits = {}
@@ -154,7 +231,7 @@ def main():
         waits[wake] = s
         w, c = s["wake_latency_us"], s["command_latency_us"]
         print(f"| {wake} | {w['p50']:.1f} | {w['p99']:.1f} | {c['p50']:.1f} | {c['p99']:.1f} | {s['misses']} |")
-    results = {"seconds": SECONDS, "waits": waits, "conditions": {}}
+    results = {"seconds": SECONDS, "deployed": rounds, "waits": waits, "conditions": {}}
     results["conditions"]["idle"] = condition("idle")
     load = subprocess.Popen(["stress-ng", "--cpu", "2", "--quiet", "--timeout", f"{SECONDS * 4}s"])
     try:
