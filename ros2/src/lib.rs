@@ -5,6 +5,8 @@
 //! - [`topics`]: every topic name, the one definition.
 //! - [`schema`]: the message types and their schema texts, from the `.msg`
 //!   files vendored under `ros2/msg/`.
+//! - [`type_hash`]: their RIHS01 type hashes, from the same files.
+//! - [`rmw_zenoh`]: rmw_zenoh's keys, liveliness tokens and attachments.
 //! - [`cdr`]: the CDR encoder.
 //! - [`frames`]: the URDF's link and joint names, and the link frames at q.
 //! - [`sample`]: one sample as its messages ([`Encoder`]).
@@ -16,9 +18,11 @@
 pub mod cdr;
 pub mod frames;
 pub mod recorder;
+pub mod rmw_zenoh;
 pub mod sample;
 pub mod schema;
 pub mod topics;
+pub mod type_hash;
 
 pub use recorder::{Options, Recorder};
 pub use sample::{Encoder, Topic};

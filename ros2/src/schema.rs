@@ -102,7 +102,7 @@ const PRIMITIVES: &[&str] = &[
 ];
 
 /// The `.msg` text of `pkg/Type`.
-fn msg_file(name: &str) -> &'static str {
+pub(crate) fn msg_file(name: &str) -> &'static str {
     MSG_FILES
         .iter()
         .find(|(n, _)| *n == name)
