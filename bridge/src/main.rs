@@ -7,6 +7,7 @@ mod error;
 mod leg;
 mod live;
 mod record;
+mod ros2;
 mod settings;
 mod tap;
 mod wire;
@@ -79,6 +80,21 @@ struct Cli {
     /// in the recording and the live view (for several legs at once).
     #[arg(long)]
     tf_prefix: bool,
+    /// Put every leg into the ROS 2 graph, as rmw_zenoh's nodes see it, through
+    /// the zenoh router at --ros2-router (docs/ros2.md).
+    #[arg(long)]
+    ros2: bool,
+    /// The zenoh router ROS 2's nodes connect to (rmw_zenoh's default).
+    #[arg(
+        long,
+        value_name = "ENDPOINT",
+        default_value = "tcp/127.0.0.1:7447",
+        requires = "ros2"
+    )]
+    ros2_router: String,
+    /// ROS_DOMAIN_ID of the ROS 2 view.
+    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u32).range(0..=232), requires = "ros2")]
+    domain: u32,
 }
 
 fn main() -> ExitCode {
@@ -157,6 +173,18 @@ fn run(cli: &Cli) -> Result<(), BridgeError> {
     if let Some(path) = &cli.record {
         taps.push(record::start(path, cli.tf_prefix)?);
         started.push(format!("recording to {}", path.display()));
+    }
+    if cli.ros2 {
+        let settings = ros2::Settings {
+            domain: cli.domain,
+            router: cli.ros2_router.clone(),
+            prefix_frames: cli.tf_prefix,
+        };
+        taps.push(ros2::start(&settings)?);
+        started.push(format!(
+            "ROS 2 view, domain {}, through the router at {}",
+            cli.domain, cli.ros2_router
+        ));
     }
     if let Some(addr) = cli.foxglove {
         let (tap, bound) = live::start(addr, cli.tf_prefix)?;

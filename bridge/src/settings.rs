@@ -40,6 +40,26 @@ pub fn loopback(port: u16) -> Result<Config, BridgeError> {
     Ok(c)
 }
 
+/// The ROS 2 view's session: a client of the zenoh router at `router`, as
+/// rmw_zenoh's nodes reach each other, listening nowhere and scouting nothing.
+/// Timestamps on, as rmw_zenoh's: the transient-local cache orders by them.
+pub fn ros2_client(router: &str) -> Result<Config, BridgeError> {
+    let mut c = Config::default();
+    let endpoints = serde_json::to_string(&[router]).expect("a string list");
+    for (key, value) in [
+        ("mode", r#""client""#),
+        ("connect/endpoints", endpoints.as_str()),
+        ("listen/endpoints", "[]"),
+        ("scouting/multicast/enabled", "false"),
+        ("scouting/gossip/enabled", "false"),
+        ("timestamping/enabled", "true"),
+    ] {
+        c.insert_json5(key, value)
+            .map_err(|e| BridgeError::Config(format!("zenoh config {key} = {value}: {e}")))?;
+    }
+    Ok(c)
+}
+
 /// A zenoh JSON5 configuration file, which replaces every default above.
 /// The config file `--config` names: the path itself, or, for a bare file name
 /// that is no file here, the installed bundle's copy in
