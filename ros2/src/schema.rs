@@ -1,7 +1,7 @@
 //! The ROS 2 message types quadleg writes, and their `ros2msg` schema texts.
 //!
-//! The `.msg` files are vendored under `ros2/msg/` (upstream commits in its
-//! README). A schema text is built as rosbag2 builds it
+//! The upstream `.msg` files are vendored under `ros2/msg/` (upstream commits
+//! in its README); quadleg's own is the ROS 2 package `ros2/quadleg_msgs/`. A schema text is built as rosbag2 builds it
 //! (`LocalMessageDefinitionSource::get_full_text`): the type's own `.msg` text,
 //! then each type it uses, sorted, depth first and each once in the whole tree,
 //! after a line of 80 `=` and a line `MSG: pkg/Type`. A field type without a
@@ -76,7 +76,7 @@ const MSG_FILES: &[(&str, &str)] = &[
     ),
     (
         "quadleg_msgs/LegMetrics",
-        include_str!("../msg/quadleg_msgs/msg/LegMetrics.msg"),
+        include_str!("../quadleg_msgs/msg/LegMetrics.msg"),
     ),
     (
         "sensor_msgs/JointState",

@@ -22,6 +22,8 @@ from test_two_machines import ZENOHD
 
 VENV = Path(os.environ.get("VIRTUAL_ENV", Path(__import__("sys").prefix)))
 MSG = ROOT / "ros2/msg"
+# quadleg's own message: the ROS 2 package, beside the vendored upstream ones.
+OWN = {"quadleg_msgs": ROOT / "ros2/quadleg_msgs"}
 TYPES = {
     "joint_states": "sensor_msgs/msg/JointState",
     "foot": "geometry_msgs/msg/PointStamped",
@@ -45,7 +47,7 @@ def shipped_hash(ros_type):
     out = Path(os.environ.get("TMPDIR", "/tmp")) / f"rosidl-hash-{os.getpid()}-{pkg}"
     subprocess.run(
         [str(VENV / "bin/rosidl"), "hash", "-o", str(out), "-I", str(VENV / "share"), "-I", str(MSG), pkg, f"msg/{name}.msg"],
-        cwd=MSG / pkg, check=True, capture_output=True, env={**os.environ, "AMENT_PREFIX_PATH": str(VENV)},
+        cwd=OWN.get(pkg, MSG / pkg), check=True, capture_output=True, env={**os.environ, "AMENT_PREFIX_PATH": str(VENV)},
     )
     return json.loads((out / f"msg/{name}.json").read_text())["type_hashes"][0]["hash_string"]
 
