@@ -18,6 +18,7 @@ import zenoh
 
 from conftest import ROOT, free_port, shm_fmu, unique_leg, zenoh_client_config
 from test_bridge import Collector, paced, wait_alive
+from test_mcap import foot_from_tf
 from test_two_machines import ZENOHD
 
 VENV = Path(os.environ.get("VIRTUAL_ENV", Path(__import__("sys").prefix)))
@@ -84,6 +85,7 @@ def test_a_run_reaches_rmw_zenoh_subscribers_with_its_keys_tokens_and_attachment
     plant(leg)
     b = bridge("--ros2", "--ros2-router", f"tcp/127.0.0.1:{router}")
     decoded, raw, lock = [], [], threading.Lock()
+    tfs, feet = [], []
     with zenoh.open(zenoh_client_config(f"tcp/127.0.0.1:{router}")) as ros, zenoh.open(
         zenoh_client_config(f"tcp/127.0.0.1:{b.port}")
     ) as own:
@@ -95,13 +97,17 @@ def test_a_run_reaches_rmw_zenoh_subscribers_with_its_keys_tokens_and_attachment
 
         sub = ros.declare_subscriber(key, on_raw)
         sdk = ROS2Subscriber(topic, TYPES["joint_states"], lambda m: decoded.append(m), router_port=router)
+        tf_sub = ROS2Subscriber("/tf", "tf2_msgs/msg/TFMessage", lambda m: tfs.append(m), router_port=router)
+        foot_sub = ROS2Subscriber(f"/quadleg/{leg}/foot", TYPES["foot"], lambda m: feet.append(m), router_port=router)
         s = shm_fmu(slave, leg)
         wait_alive(own, leg)
         paced(s, 0.0, 3.0)
         time.sleep(0.5)
         # Listed as ROS 2 lists it: the type and the hash of every leg topic.
-        for name, ros_type in TYPES.items():
-            info = get_topic_info(f"/quadleg/{leg}/{name}", router_port=router, verbose=True)
+        listed = {f"/quadleg/{leg}/{name}": ros_type for name, ros_type in TYPES.items()}
+        listed["/tf"] = "tf2_msgs/msg/TFMessage"
+        for name, ros_type in listed.items():
+            info = get_topic_info(name, router_port=router, verbose=True)
             assert info is not None, name
             assert info.topic_types == [ros_type], info
             [pub] = info.publishers
@@ -109,7 +115,8 @@ def test_a_run_reaches_rmw_zenoh_subscribers_with_its_keys_tokens_and_attachment
             assert pub.type_hash == shipped_hash(ros_type), name
         tokens = [str(r.ok.key_expr) for r in ros.liveliness().get("@ros2_lv/0/**", timeout=2.0) if r.ok]
         sub.undeclare()
-        sdk.close()
+        for x in (sdk, tf_sub, foot_sub):
+            x.close()
     records = telemetry.records
     assert len(records) == 3000
     # Every sample of the run, each with rmw_zenoh's 33-byte attachment: the
@@ -123,6 +130,12 @@ def test_a_run_reaches_rmw_zenoh_subscribers_with_its_keys_tokens_and_attachment
         assert a is not None and len(a) == 33, i
         assert int.from_bytes(a[:8], "little", signed=True) == i + 1
         assert a[16] == 16 and a[17:] == gid
+    # The tf chain of every sample: base_link to foot, which puts the foot where
+    # the foot topic says it is.
+    assert len(tfs) == len(feet) == len(records)
+    for tf, foot in list(zip(tfs, feet))[::50]:
+        p = foot_from_tf(tf)
+        assert abs(p - [foot.point.x, foot.point.y, foot.point.z]).max() < 1e-12
     # Bit for bit: each joint state carries the telemetry's q, q̇ and τ.
     assert len(decoded) == len(records)
     for m, r in zip(decoded, records):
