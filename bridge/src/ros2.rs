@@ -66,7 +66,6 @@ struct Graph {
     _node_token: LivelinessToken,
     /// The session's entity counter: the node took 0.
     next_id: u64,
-    domain: u32,
 }
 
 impl Graph {
@@ -78,7 +77,7 @@ impl Graph {
     ) -> Result<RosPublisher, String> {
         self.next_id += 1;
         let token = self.node.publisher_token(self.next_id, topic, ty, qos);
-        let key = rmw_zenoh::topic_key(self.domain, topic, ty);
+        let key = rmw_zenoh::topic_key(self.node.domain, topic, ty);
         let sender = if qos.transient_local {
             let p = self
                 .session
@@ -157,7 +156,6 @@ pub fn start(settings: &Settings) -> Result<Tap, BridgeError> {
         node,
         _node_token: node_token,
         next_id: 0,
-        domain: settings.domain,
     };
     let failed = |e: String| BridgeError::Tap(format!("ROS 2 view: {e}"));
     let mut description = graph
@@ -240,7 +238,7 @@ fn publish(
         Some(e) => Err(TapError::failed("ROS 2 view", e)),
         None => Ok(format!(
             "ROS 2 view (domain {}): {sent} samples of {} legs published",
-            graph.domain,
+            graph.node.domain,
             legs.len()
         )),
     }

@@ -17,6 +17,8 @@ pub struct MessageType {
     /// name and the Foxglove schema name.
     pub name: &'static str,
     text: OnceLock<String>,
+    /// Its RIHS01 hash, computed once (`type_hash`).
+    pub(crate) hash: OnceLock<String>,
 }
 
 impl MessageType {
@@ -24,6 +26,7 @@ impl MessageType {
         Self {
             name,
             text: OnceLock::new(),
+            hash: OnceLock::new(),
         }
     }
 

@@ -169,9 +169,9 @@ pub fn rihs01(name: &str) -> String {
 }
 
 impl MessageType {
-    /// This type's RIHS01 hash.
-    pub fn type_hash(&self) -> String {
-        rihs01(self.name)
+    /// This type's RIHS01 hash; a key and a token each need it.
+    pub fn type_hash(&self) -> &str {
+        self.hash.get_or_init(|| rihs01(self.name))
     }
 }
 

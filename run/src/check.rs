@@ -89,10 +89,14 @@ pub struct Machine {
 /// docs/performance.md, and a non-preemptible kernel lets it finish first.
 const LONG_KERNEL_THREADS: [&str; 1] = ["kdamond."];
 
+/// A kernel file's text, trimmed; None when it cannot be read.
+fn text(path: &str) -> Option<String> {
+    fs::read_to_string(path).ok().map(|s| s.trim().to_owned())
+}
+
 impl Machine {
     /// Reads this machine's limits, capabilities and kernel settings.
     pub fn read(cpu: Option<usize>) -> Self {
-        let text = |p: &str| fs::read_to_string(p).ok().map(|s| s.trim().to_owned());
         let caps = text("/proc/self/status")
             .and_then(|s| {
                 s.lines()
@@ -138,7 +142,6 @@ impl Machine {
 /// kernel's /sys/kernel/realtime, debugfs (root, no lockdown), the command
 /// line's `preempt=`, then the version string of a kernel built with one model.
 fn preemption() -> Option<(String, &'static str)> {
-    let text = |p: &str| fs::read_to_string(p).ok();
     if text("/sys/kernel/realtime").is_some_and(|s| s.trim() == "1") {
         return Some(("rt".into(), "/sys/kernel/realtime"));
     }
