@@ -66,6 +66,11 @@ fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
 }
 
 impl BridgedLeg {
+    /// The leg's name as the taps get it.
+    pub fn name(&self) -> &Arc<str> {
+        &self.name
+    }
+
     pub fn new(node: &Node<S>, session: &Session, leg: LegName) -> Result<Self, BridgeError> {
         let service = open_service(node, &leg)?;
         if let Some(note) = shortfall(&leg, &service) {

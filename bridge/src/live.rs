@@ -125,7 +125,8 @@ fn serve(rx: Receiver<Item>, tf: &Arc<RawChannel>, prefix_frames: bool) -> Outco
     ))
 }
 
-/// Logs one sample to its leg's channels (made on its first), if anyone watches.
+/// Logs one sample to its leg's channels (made when the leg appears), if
+/// anyone watches.
 fn log(
     legs: &mut BTreeMap<Arc<str>, LegChannels>,
     tf: &Arc<RawChannel>,
@@ -155,6 +156,9 @@ fn log(
         );
     }
     let leg = legs.get_mut(&item.leg).expect("inserted above");
+    let Some(sample) = &item.sample else {
+        return Ok(());
+    };
     // Encode only for someone watching.
     if !leg.channels.iter().any(|c| c.has_sinks()) {
         return Ok(());
@@ -164,7 +168,7 @@ fn log(
     };
     for ((_, bytes), ch) in leg
         .encoder
-        .encode(&item.sample, item.time_ns)
+        .encode(sample, item.time_ns)
         .iter()
         .zip(&leg.channels)
     {

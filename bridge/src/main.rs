@@ -80,10 +80,20 @@ struct Cli {
     /// in the recording and the live view (for several legs at once).
     #[arg(long)]
     tf_prefix: bool,
-    /// Put every leg into the ROS 2 graph, as rmw_zenoh's nodes see it, through
-    /// the zenoh router at --ros2-router (docs/ros2.md).
+    /// Put every leg into the ROS 2 graph through the zenoh router at
+    /// --ros2-router, on the wire --ros2-wire names (docs/ros2.md).
     #[arg(long)]
     ros2: bool,
+    /// rmw-zenoh: as rmw_zenoh's nodes see it. ros2dds: for nodes on DDS,
+    /// through zenoh-plugin-ros2dds in (or reached by) the router.
+    #[arg(
+        long,
+        value_enum,
+        value_name = "WIRE",
+        default_value = "rmw-zenoh",
+        requires = "ros2"
+    )]
+    ros2_wire: ros2::Wire,
     /// The zenoh router ROS 2's nodes connect to (rmw_zenoh's default).
     #[arg(
         long,
@@ -92,9 +102,10 @@ struct Cli {
         requires = "ros2"
     )]
     ros2_router: String,
-    /// ROS_DOMAIN_ID of the ROS 2 view.
-    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u32).range(0..=232), requires = "ros2")]
-    domain: u32,
+    /// ROS_DOMAIN_ID of the ROS 2 view on rmw_zenoh's wire [default: 0]. On
+    /// the DDS gateway's, its config sets the domain.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(0..=232), requires = "ros2")]
+    domain: Option<u32>,
 }
 
 fn main() -> ExitCode {
@@ -175,15 +186,22 @@ fn run(cli: &Cli) -> Result<(), BridgeError> {
         started.push(format!("recording to {}", path.display()));
     }
     if cli.ros2 {
+        if cli.ros2_wire == ros2::Wire::Ros2dds && cli.domain.is_some() {
+            return Err(BridgeError::Config(
+                "--domain is rmw_zenoh's: with --ros2-wire ros2dds the gateway's config sets the DDS domain (plugins.ros2dds.domain, docs/ros2.md)".into(),
+            ));
+        }
         let settings = ros2::Settings {
-            domain: cli.domain,
+            wire: cli.ros2_wire,
+            domain: cli.domain.unwrap_or(0),
             router: cli.ros2_router.clone(),
             prefix_frames: cli.tf_prefix,
         };
         taps.push(ros2::start(&settings)?);
         started.push(format!(
-            "ROS 2 view, domain {}, through the router at {}",
-            cli.domain, cli.ros2_router
+            "ROS 2 view ({}) through the router at {}",
+            settings.wire.describe(settings.domain),
+            cli.ros2_router
         ));
     }
     if let Some(addr) = cli.foxglove {
@@ -224,6 +242,7 @@ fn run(cli: &Cli) -> Result<(), BridgeError> {
                     match BridgedLeg::new(&node, &session, leg.clone()) {
                         Ok(b) => {
                             eprintln!("quadleg-bridge: leg `{leg}` appeared");
+                            taps.appeared(b.name());
                             slot.insert(b);
                         }
                         Err(e) => eprintln!("quadleg-bridge: skipping leg `{leg}`: {e}"),

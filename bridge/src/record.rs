@@ -68,7 +68,10 @@ fn write(rx: Receiver<Item>, mut recorder: FileRecorder, path: &Path) -> Outcome
         if error.is_some() {
             return; // the file is lost; keep draining
         }
-        match recorder.write(&item.leg, &item.sample, item.time_ns) {
+        let Some(sample) = &item.sample else {
+            return; // a leg appeared: its channels come with its first sample
+        };
+        match recorder.write(&item.leg, sample, item.time_ns) {
             Ok(()) => samples += 1,
             Err(e) => {
                 stopped(&chain(&e));

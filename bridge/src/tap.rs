@@ -16,7 +16,10 @@ use quadleg_msgs::Telemetry;
 #[derive(Clone, Debug)]
 pub struct Item {
     pub leg: Arc<str>,
-    pub sample: Telemetry,
+    /// `None` when the leg has just appeared, before its first sample: a tap
+    /// that advertises topics (the ROS 2 view, the live view) does so then, so
+    /// that its peers have matched them when the samples come.
+    pub sample: Option<Telemetry>,
     /// CLOCK_REALTIME when the bridge received the sample from iceoryx2, ns:
     /// the messages' log time and header stamp.
     pub time_ns: u64,
@@ -96,6 +99,16 @@ impl Tap {
         })
     }
 
+    /// Tells the tap a leg appeared; not a sample, so not counted. A tap with
+    /// no room then learns of the leg from its first sample instead.
+    pub fn appeared(&mut self, leg: &Arc<str>) {
+        let _ = self.tx.try_send(Item {
+            leg: Arc::clone(leg),
+            sample: None,
+            time_ns: unix_time_ns(),
+        });
+    }
+
     /// Hands `item` to the tap, or counts it lost if the tap has no room. Never blocks.
     #[inline]
     pub fn offer(&mut self, item: Item) {
@@ -147,6 +160,13 @@ impl Taps {
         self.0.push(tap);
     }
 
+    /// Tells every tap that `leg` appeared.
+    pub fn appeared(&mut self, leg: &Arc<str>) {
+        for tap in &mut self.0 {
+            tap.appeared(leg);
+        }
+    }
+
     /// Offers a received telemetry record to every tap.
     #[inline]
     pub fn offer(&mut self, leg: &Arc<str>, t: &Telemetry) {
@@ -155,7 +175,7 @@ impl Taps {
         }
         let item = Item {
             leg: Arc::clone(leg),
-            sample: *t,
+            sample: Some(*t),
             time_ns: unix_time_ns(),
         };
         for tap in &mut self.0 {

@@ -7,6 +7,7 @@
 //!   files vendored under `ros2/msg/`.
 //! - [`type_hash`]: their RIHS01 type hashes, from the same files.
 //! - [`rmw_zenoh`]: rmw_zenoh's keys, liveliness tokens and attachments.
+//! - [`ros2dds`]: the keys and tokens of zenoh's ROS 2 ↔ DDS gateway.
 //! - [`cdr`]: the CDR encoder.
 //! - [`frames`]: the URDF's link and joint names, and the link frames at q.
 //! - [`sample`]: one sample as its messages ([`Encoder`]).
@@ -19,6 +20,7 @@ pub mod cdr;
 pub mod frames;
 pub mod recorder;
 pub mod rmw_zenoh;
+pub mod ros2dds;
 pub mod sample;
 pub mod schema;
 pub mod topics;

@@ -38,6 +38,16 @@ impl Qos {
         transient_local: false,
         depth: 10,
     };
+    /// quadleg's 1-kHz topics: reliable, volatile, keep last 1000, one second
+    /// of samples. Over DDS a reliable writer keeps only its history for a
+    /// reader that has not acknowledged yet: with ROS 2's default 10, a reader
+    /// (or a socket) that lags 10 ms loses samples (measured: 132 of 3000 in a
+    /// 3-s run on a busy machine, docs/ros2.md).
+    pub const SAMPLES: Qos = Qos {
+        reliable: true,
+        transient_local: false,
+        depth: 1000,
+    };
     /// As robot_state_publisher offers `/robot_description`: reliable,
     /// transient local, keep last 1, so a node that joins later gets it.
     pub const LATCHED: Qos = Qos {
