@@ -9,6 +9,7 @@ use std::process::{Command, ExitCode};
 use quadleg_fmi::Platform;
 
 mod cross;
+mod dds_router;
 mod dist;
 mod fmi3;
 mod fmi_sim;
@@ -158,6 +159,8 @@ fn test() -> Result {
     ])?;
     // The two-machine test's router (about 3 CPU-minutes to build, once).
     let zenohd = zenohd::install()?;
+    // The ROS 2 test's DDS gateway (about 4 CPU-minutes to build, once).
+    let dds_router = dds_router::install()?;
     let target = fmu
         .parent()
         .and_then(Path::parent)
@@ -185,6 +188,7 @@ fn test() -> Result {
         )
         .env("QUADLEG_RUN", target.join("release").join("quadleg-run"))
         .env("QUADLEG_ZENOHD", zenohd)
+        .env("QUADLEG_DDS_ROUTER", dds_router)
         .env("QUADLEG_DIST", &release)
         .env("QUADLEG_PLATFORMS", platforms::describe(&hosts, &robot)))?;
     no_rebuilds()
