@@ -1,0 +1,203 @@
+"""A real ROS 2 node for tests/python/test_ros2.py: rclpy on Fast DDS (ROS 2
+Kilted's PyPI wheels), run inside the test's network namespace so that its DDS
+traffic stays there. It needs RMW_IMPLEMENTATION=rmw_fastrtps_cpp and, for
+tf2_msgs and quadleg_msgs, which no wheel ships, the packages that
+ros2/build_interfaces.py built (PYTHONPATH and LD_LIBRARY_PATH).
+
+`listen --leg LEG --count N --out FILE`:
+- subscribes to the leg's four topics and /tf with ROS 2's default QoS (a
+  deeper queue of its own, so a slow callback loses nothing), and to the joint
+  states once more with TRANSIENT_LOCAL durability, which a volatile publisher
+  cannot serve: ROS 2 documents that such a pair does not connect and that
+  both sides get an incompatible-QoS event;
+- says `ready` on stdout once every topic has its publisher;
+- publishes LegMetrics and TFMessage itself, to read the type hashes its own
+  type supports announce;
+- after N joint states (or --timeout), subscribes to /robot_description as a
+  node that joins late would (transient local, depth 1), waits for the URDF,
+  and writes what it got to FILE as JSON.
+
+`bench --leg LEG --out FILE`: the latency of each joint state from its header
+stamp (the plant's tick, in wall-clock time) to this node's callback, and of a
+bare rclpy publish to a subscriber of this node on another topic, sampled in
+turn, so that both see the same machine."""
+
+import argparse
+import json
+import threading
+import time
+
+import rclpy
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.event_handler import SubscriptionEventCallbacks
+
+from geometry_msgs.msg import PointStamped
+from quadleg_msgs.msg import LegMetrics
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+from tf2_msgs.msg import TFMessage
+
+
+def say(word):
+    print(word, flush=True)
+
+
+# ROS 2's default (reliable, volatile), with a deeper queue of the node's own.
+DEFAULT = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+# As a late-joining node asks for the robot description.
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+def topics(leg):
+    root = f"/quadleg/{leg}"
+    return {
+        f"{root}/joint_states": JointState,
+        f"{root}/foot": PointStamped,
+        f"{root}/foot_desired": PointStamped,
+        f"{root}/metrics": LegMetrics,
+        "/tf": TFMessage,
+    }
+
+
+def plain(value):
+    """A field as JSON takes it: fixed-size arrays come as numpy arrays."""
+    return value.tolist() if hasattr(value, "tolist") else value
+
+
+def stamp_ns(header):
+    return header.stamp.sec * 1_000_000_000 + header.stamp.nanosec
+
+
+def transform(t):
+    tr, r = t.transform.translation, t.transform.rotation
+    return [t.child_frame_id, t.header.frame_id, tr.x, tr.y, tr.z, r.x, r.y, r.z, r.w]
+
+
+def spin_until(node, done, timeout):
+    deadline = time.monotonic() + timeout
+    while not done() and time.monotonic() < deadline:
+        rclpy.spin_once(node, timeout_sec=0.05)
+    return done()
+
+
+def listen(a):
+    node = Node("quadleg_test_listener")
+    got = {name: [] for name in topics(a.leg)}
+    leg_topics = topics(a.leg)
+    joint_states = f"/quadleg/{a.leg}/joint_states"
+
+    def keep(name):
+        def on(m):
+            if isinstance(m, JointState):
+                got[name].append([stamp_ns(m.header), list(m.name), list(m.position), list(m.velocity), list(m.effort)])
+            elif isinstance(m, PointStamped):
+                got[name].append([stamp_ns(m.header), m.header.frame_id, m.point.x, m.point.y, m.point.z])
+            elif isinstance(m, TFMessage):
+                got[name].append([transform(t) for t in m.transforms])
+            elif isinstance(m, LegMetrics):
+                got[name].append({f: plain(getattr(m, f)) for f in m.get_fields_and_field_types() if f != "header"})
+
+        return on
+
+    subs = [node.create_subscription(ty, name, keep(name), DEFAULT) for name, ty in leg_topics.items()]
+    incompatible, mismatched = [], []
+    events = SubscriptionEventCallbacks(incompatible_qos=lambda e: incompatible.append(e.last_policy_kind.name))
+    node.create_subscription(
+        JointState, joint_states, lambda m: mismatched.append(1), LATCHED, event_callbacks=events
+    )
+    if not spin_until(node, lambda: all(s.get_publisher_count() > 0 for s in subs), a.timeout):
+        say("no publishers")
+    say("ready")
+    spin_until(node, lambda: len(got[joint_states]) >= a.count, a.timeout)
+    # Whatever is still on its way.
+    spin_until(node, lambda: False, 0.5)
+    # The types and hashes the DDS graph gives each topic's publishers.
+    graph = {}
+    for name in leg_topics:
+        graph[name] = [
+            {"type": i.topic_type, "hash": str(i.topic_type_hash), "durability": i.qos_profile.durability.name,
+             "reliability": i.qos_profile.reliability.name}
+            for i in node.get_publishers_info_by_topic(name)
+        ]
+    listed = dict(node.get_topic_names_and_types())
+    # The hashes rclpy's own type supports give, built from the same .msg files.
+    own = {}
+    for ty in (LegMetrics, TFMessage):
+        topic = f"/quadleg_test/own/{ty.__name__}"
+        node.create_publisher(ty, topic, 1)
+        [info] = node.get_publishers_info_by_topic(topic)
+        own[info.topic_type] = str(info.topic_type_hash)
+    # A node that joins late gets the URDF.
+    late = Node("quadleg_test_late")
+    urdf = []
+    late.create_subscription(String, "/robot_description", lambda m: urdf.append(m.data), LATCHED)
+    spin_until(late, lambda: bool(urdf), 10.0)
+    result = {
+        "topics": got,
+        "graph": graph,
+        "listed": listed,
+        "own": own,
+        "incompatible": incompatible,
+        "mismatched": len(mismatched),
+        "urdf": urdf,
+    }
+    with open(a.out, "w") as f:
+        json.dump(result, f)
+    say("done")
+
+
+def bench(a):
+    """Alternates: joint states through the gateway, then bare rclpy → rclpy."""
+    node = Node("quadleg_bench_listener")
+    bare_node = Node("quadleg_bench_talker")
+    gateway, bare = [], []
+    node.create_subscription(
+        JointState, f"/quadleg/{a.leg}/joint_states",
+        lambda m: gateway.append(time.time_ns() - stamp_ns(m.header)), DEFAULT,
+    )
+    node.create_subscription(
+        JointState, "/quadleg_bench/bare", lambda m: bare.append(time.time_ns() - stamp_ns(m.header)), DEFAULT
+    )
+    pub = bare_node.create_publisher(JointState, "/quadleg_bench/bare", DEFAULT)
+    executor = rclpy.executors.SingleThreadedExecutor()
+    executor.add_node(node)
+    executor.add_node(bare_node)
+    stop = threading.Event()
+    spinner = threading.Thread(target=lambda: [executor.spin_once(timeout_sec=0.05) for _ in iter(stop.is_set, True)])
+    spinner.start()
+    say("ready")
+    deadline = time.monotonic() + a.timeout
+    msg = JointState(name=["hip_roll", "hip_pitch", "knee"], position=[0.0] * 3, velocity=[0.0] * 3, effort=[0.0] * 3)
+    while time.monotonic() < deadline and (len(gateway) < a.count or len(bare) < a.count):
+        # 1 kHz, as the leg publishes.
+        now = time.time_ns()
+        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(now, 1_000_000_000)
+        pub.publish(msg)
+        time.sleep(0.001)
+    stop.set()
+    spinner.join()
+    with open(a.out, "w") as f:
+        json.dump({"gateway": gateway, "bare": bare}, f)
+    say("done")
+
+
+def main():
+    p = argparse.ArgumentParser()
+    sub = p.add_subparsers(dest="cmd", required=True)
+    for name in ("listen", "bench"):
+        s = sub.add_parser(name)
+        s.add_argument("--leg", required=True)
+        s.add_argument("--count", type=int, default=3000)
+        s.add_argument("--timeout", type=float, default=30.0)
+        s.add_argument("--out", required=True)
+    a = p.parse_args()
+    rclpy.init()
+    try:
+        {"listen": listen, "bench": bench}[a.cmd](a)
+    finally:
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()
