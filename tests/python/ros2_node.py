@@ -17,10 +17,10 @@ ros2/build_interfaces.py built (PYTHONPATH and LD_LIBRARY_PATH).
   node that joins late would (transient local, depth 1), waits for the URDF,
   and writes what it got to FILE as JSON.
 
-`bench --leg LEG --out FILE`: the latency of each joint state from its header
-stamp (the plant's tick, in wall-clock time) to this node's callback, and of a
-bare rclpy publish to a subscriber of this node on another topic, sampled in
-turn, so that both see the same machine."""
+`bench --leg LEG --count N --out FILE`: the latency of the leg's metrics from
+their publication on iceoryx2 (their `t`, CLOCK_MONOTONIC) to this node's
+callback, beside a bare rclpy publisher of this node's at the same 1 kHz, in
+the same run."""
 
 import argparse
 import json
@@ -148,33 +148,41 @@ def listen(a):
 
 
 def bench(a):
-    """Alternates: joint states through the gateway, then bare rclpy → rclpy."""
+    """Two streams at once, each a LegMetrics whose `t` is CLOCK_MONOTONIC at
+    its publication: the leg's, from bridge/examples/telemetry_source through
+    iceoryx2, the bridge and the gateway; and a bare rclpy publisher of this
+    process's, the anchor. Each callback keeps now − t."""
     node = Node("quadleg_bench_listener")
-    bare_node = Node("quadleg_bench_talker")
+    talker = Node("quadleg_bench_talker")
     gateway, bare = [], []
-    node.create_subscription(
-        JointState, f"/quadleg/{a.leg}/joint_states",
-        lambda m: gateway.append(time.time_ns() - stamp_ns(m.header)), DEFAULT,
-    )
-    node.create_subscription(
-        JointState, "/quadleg_bench/bare", lambda m: bare.append(time.time_ns() - stamp_ns(m.header)), DEFAULT
-    )
-    pub = bare_node.create_publisher(JointState, "/quadleg_bench/bare", DEFAULT)
+    # CLOCK_MONOTONIC is the machine's: the network namespace does not change it.
+    node.create_subscription(LegMetrics, f"/quadleg/{a.leg}/metrics", lambda m: gateway.append(time.monotonic() - m.t), DEFAULT)
+    node.create_subscription(LegMetrics, "/quadleg_bench/bare", lambda m: bare.append(time.monotonic() - m.t), DEFAULT)
+    pub = talker.create_publisher(LegMetrics, "/quadleg_bench/bare", DEFAULT)
     executor = rclpy.executors.SingleThreadedExecutor()
     executor.add_node(node)
-    executor.add_node(bare_node)
+    executor.add_node(talker)
     stop = threading.Event()
-    spinner = threading.Thread(target=lambda: [executor.spin_once(timeout_sec=0.05) for _ in iter(stop.is_set, True)])
+
+    def spin():
+        while not stop.is_set():
+            executor.spin_once(timeout_sec=0.05)
+
+    spinner = threading.Thread(target=spin)
     spinner.start()
+    deadline = time.monotonic() + 10.0
+    while pub.get_subscription_count() == 0 and time.monotonic() < deadline:
+        time.sleep(0.05)
     say("ready")
     deadline = time.monotonic() + a.timeout
-    msg = JointState(name=["hip_roll", "hip_pitch", "knee"], position=[0.0] * 3, velocity=[0.0] * 3, effort=[0.0] * 3)
-    while time.monotonic() < deadline and (len(gateway) < a.count or len(bare) < a.count):
+    msg = LegMetrics()
+    due = time.monotonic()
+    while time.monotonic() < deadline and len(gateway) < a.count:
         # 1 kHz, as the leg publishes.
-        now = time.time_ns()
-        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(now, 1_000_000_000)
+        due += 0.001
+        time.sleep(max(0.0, due - time.monotonic()))
+        msg.t = time.monotonic()
         pub.publish(msg)
-        time.sleep(0.001)
     stop.set()
     spinner.join()
     with open(a.out, "w") as f:

@@ -10,6 +10,7 @@ The type hashes are checked against the `.json` type descriptions that ROS 2's
 own wheels ship, and, for the types no wheel ships (tf2_msgs, quadleg_msgs),
 against `rosidl hash` run on the vendored `.msg` files."""
 
+import contextlib
 import json
 import os
 import re
@@ -229,10 +230,8 @@ NODE = Path(__file__).with_name("ros2_node.py")
 DOMAIN = 42  # the lab namespace's DDS domain: nothing else runs there
 
 
-@pytest.fixture(scope="module")
-def interfaces(tmp_path_factory):
+def build_interfaces(prefix):
     """tf2_msgs and quadleg_msgs for rclpy, built by ros2/build_interfaces.py."""
-    prefix = tmp_path_factory.mktemp("ros2-interfaces") / "prefix"
     subprocess.run(
         [sys.executable, str(ROOT / "ros2/build_interfaces.py"), str(prefix), str(OWN["quadleg_msgs"]), str(MSG / "tf2_msgs")],
         check=True, capture_output=True, timeout=300,
@@ -240,8 +239,8 @@ def interfaces(tmp_path_factory):
     return prefix
 
 
-@pytest.fixture(scope="module")
-def dds_lab(tmp_path_factory):
+@contextlib.contextmanager
+def dds_machine(workdir):
     """The ROS 2 machine: a network namespace with the DDS gateway as its zenoh
     router, configured as docs/ros2.md says, on the end of a veth pair."""
     assert os.geteuid() == 0, "network namespaces need root"
@@ -253,7 +252,7 @@ def dds_lab(tmp_path_factory):
         port = free_port()
         config = documented("ros2.md", "dds-router")
         config = config.replace("tcp/127.0.0.1:7447", f"tcp/{lab.lab_ip}:{port}").replace("domain: 0,", f"domain: {DOMAIN},")
-        path = tmp_path_factory.mktemp("dds-router") / "router.json5"
+        path = Path(workdir) / "router.json5"
         path.write_text(config)
         # DDS on the namespace's loopback only, as docs/ros2.md keeps it on one machine.
         [uri] = re.findall(r"CYCLONEDDS_URI='(.*)'", documented("ros2.md", "dds-loopback"))
@@ -263,6 +262,17 @@ def dds_lab(tmp_path_factory):
         yield lab
     finally:
         lab.remove()
+
+
+@pytest.fixture(scope="module")
+def interfaces(tmp_path_factory):
+    return build_interfaces(tmp_path_factory.mktemp("ros2-interfaces") / "prefix")
+
+
+@pytest.fixture(scope="module")
+def dds_lab(tmp_path_factory):
+    with dds_machine(tmp_path_factory.mktemp("dds-router")) as lab:
+        yield lab
 
 
 def ros_node(lab, interfaces, *args):

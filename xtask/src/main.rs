@@ -381,6 +381,10 @@ fn bench() -> Result {
     run(Command::new(&python)
         .arg("tests/python/bench_bridge.py")
         .current_dir(root()))?;
+    run(Command::new(&python)
+        .arg("tests/python/bench_ros2.py")
+        .current_dir(root())
+        .env("QUADLEG_DDS_ROUTER", dds_router::install()?))?;
     install_package(&python)?;
     run(Command::new(&python)
         .arg("tests/python/bench_map.py")
