@@ -112,7 +112,7 @@ fn serve(rx: Receiver<Item>, tf: &Arc<RawChannel>, prefix_frames: bool) -> Outco
         }
         if let Err(e) = log(&mut legs, tf, prefix_frames, &item) {
             failed = Some(e);
-        } else {
+        } else if item.sample.is_some() {
             samples += 1;
         }
     });

@@ -142,6 +142,12 @@ fn discover(config: &Config) -> Result<Vec<LegName>, BridgeError> {
 }
 
 fn run(cli: &Cli) -> Result<(), BridgeError> {
+    // Before anything starts: a refused flag creates no file and no session.
+    if cli.ros2_wire == ros2::Wire::Ros2dds && cli.domain.is_some() {
+        return Err(BridgeError::Config(
+            "--domain is rmw_zenoh's: with --ros2-wire ros2dds the gateway's config sets the DDS domain (plugins.ros2dds.domain, docs/ros2.md)".into(),
+        ));
+    }
     node::quiet_logs();
     let zconfig = match &cli.config {
         Some(path) => {
@@ -186,11 +192,6 @@ fn run(cli: &Cli) -> Result<(), BridgeError> {
         started.push(format!("recording to {}", path.display()));
     }
     if cli.ros2 {
-        if cli.ros2_wire == ros2::Wire::Ros2dds && cli.domain.is_some() {
-            return Err(BridgeError::Config(
-                "--domain is rmw_zenoh's: with --ros2-wire ros2dds the gateway's config sets the DDS domain (plugins.ros2dds.domain, docs/ros2.md)".into(),
-            ));
-        }
         let settings = ros2::Settings {
             wire: cli.ros2_wire,
             domain: cli.domain.unwrap_or(0),

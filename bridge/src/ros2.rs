@@ -33,6 +33,12 @@ use crate::tap::{Item, Outcome, Tap, TapError, drain, unix_time_ns};
 const QUEUE: usize = 16_384;
 /// The publisher wakes this often and sends what came meanwhile.
 const BATCH: Duration = Duration::from_millis(5);
+/// How long the view's zenoh session may take to close when the bridge stops.
+const CLOSE: Duration = Duration::from_secs(1);
+/// How long the stopping bridge waits for the view to send what it holds: a
+/// hung router leaves the view's thread in a socket write until the router's
+/// lease (10 s) runs out.
+const PATIENCE: Duration = Duration::from_secs(2);
 
 /// The node every topic belongs to.
 pub const NAMESPACE: &str = topics::ROOT;
@@ -49,7 +55,7 @@ pub enum Wire {
 }
 
 impl Wire {
-    /// For the bridge's messages: `rmw_zenoh, domain 0` or `DDS gateway`.
+    /// For the bridge's messages: `rmw_zenoh, domain 0` or `zenoh-plugin-ros2dds`.
     pub fn describe(self, domain: u32) -> String {
         match self {
             Wire::RmwZenoh => format!("rmw_zenoh, domain {domain}"),
@@ -187,8 +193,8 @@ struct LegPublishers {
 }
 
 /// Opens the session, declares the node (rmw_zenoh's wire), `/tf` and
-/// `/robot_description` (and sends the URDF), so that an unreachable router
-/// fails now, and starts the tap.
+/// `/robot_description`, so that an unreachable router fails now, and starts
+/// the tap, which sends the URDF first.
 pub fn start(settings: &Settings) -> Result<Tap, BridgeError> {
     let config = crate::settings::ros2_client(&settings.router)?;
     let session = zenoh::open(config)
@@ -220,31 +226,34 @@ pub fn start(settings: &Settings) -> Result<Tap, BridgeError> {
         next_id: 0,
     };
     let failed = |e: String| BridgeError::Tap(format!("ROS 2 view: {e}"));
-    let mut description = graph
+    let description = graph
         .publisher(topics::ROBOT_DESCRIPTION, &schema::STRING, Qos::LATCHED)
-        .map_err(failed)?;
-    description
-        .send(
-            &quadleg_ros2::sample::string_message(quadleg_ros2::URDF),
-            unix_time_ns(),
-        )
         .map_err(failed)?;
     let tf = graph
         .publisher(topics::TF, &schema::TF_MESSAGE, Qos::SAMPLES)
         .map_err(failed)?;
     let prefix = settings.prefix_frames;
-    Tap::spawn("ROS 2 view", QUEUE, move |rx| {
+    Ok(Tap::spawn("ROS 2 view", QUEUE, move |rx| {
         publish(rx, graph, description, tf, prefix)
-    })
+    })?
+    .with_patience(PATIENCE))
 }
 
 fn publish(
     rx: Receiver<Item>,
     mut graph: Graph,
-    _description: RosPublisher,
+    mut description: RosPublisher,
     mut tf: RosPublisher,
     prefix_frames: bool,
 ) -> Outcome {
+    // Sent here, not by `start`: a put may wait for the router (Block), and only
+    // this thread may wait.
+    description
+        .send(
+            &quadleg_ros2::sample::string_message(quadleg_ros2::URDF),
+            unix_time_ns(),
+        )
+        .map_err(|e| TapError::failed("ROS 2 view: the robot description", e))?;
     let mut legs: BTreeMap<String, LegPublishers> = BTreeMap::new();
     let mut sent = 0u64;
     let mut error = None;
@@ -299,6 +308,10 @@ fn publish(
             error = Some(e);
         }
     });
+    // A router that hangs would hold a plain close for zenoh's 10 s.
+    if let Err(e) = graph.session.close().timeout(CLOSE).wait() {
+        eprintln!("quadleg-bridge: ROS 2 view: closing its zenoh session: {e}");
+    }
     match error {
         Some(e) => Err(TapError::failed("ROS 2 view", e)),
         None => Ok(format!(

@@ -5,7 +5,7 @@
 //! counted, while the loop goes on receiving and forwarding over zenoh.
 
 use std::sync::Arc;
-use std::sync::mpsc::{Receiver, SyncSender, TrySendError, sync_channel};
+use std::sync::mpsc::{Receiver, RecvTimeoutError, SyncSender, TrySendError, sync_channel};
 use std::thread::JoinHandle;
 use std::time::{Duration, SystemTime, UNIX_EPOCH};
 
@@ -76,6 +76,10 @@ pub struct Tap {
     dropped: u64,
     offered: u64,
     worker: JoinHandle<Outcome>,
+    /// Closed (without a message) when the worker returns.
+    finished: Receiver<()>,
+    /// How long `close` waits for the worker; `None`: as long as it takes.
+    patience: Option<Duration>,
 }
 
 impl Tap {
@@ -86,9 +90,13 @@ impl Tap {
         work: impl FnOnce(Receiver<Item>) -> Outcome + Send + 'static,
     ) -> Result<Self, BridgeError> {
         let (tx, rx) = sync_channel(capacity);
+        let (done, finished) = sync_channel::<()>(0);
         let worker = std::thread::Builder::new()
             .name(format!("quadleg-{name}"))
-            .spawn(move || work(rx))
+            .spawn(move || {
+                let _done = done; // dropped on return or panic: `finished` closes
+                work(rx)
+            })
             .map_err(|e| BridgeError::Tap(format!("cannot start the {name} thread: {e}")))?;
         Ok(Self {
             name,
@@ -96,7 +104,17 @@ impl Tap {
             dropped: 0,
             offered: 0,
             worker,
+            finished,
+            patience: None,
         })
+    }
+
+    /// `close` waits at most `limit` for the tap, then leaves it behind: for a
+    /// tap whose peer may hang (a network write can wait until a lease runs
+    /// out), so that the bridge still stops promptly.
+    pub fn with_patience(mut self, limit: Duration) -> Self {
+        self.patience = Some(limit);
+        self
     }
 
     /// Tells the tap a leg appeared; not a sample, so not counted. A tap with
@@ -119,7 +137,8 @@ impl Tap {
         }
     }
 
-    /// Closes the queue, waits for the tap to finish what it holds, and reports.
+    /// Closes the queue, waits for the tap to finish what it holds (or its
+    /// patience), and reports.
     pub fn close(self) -> Closed {
         let Self {
             name,
@@ -127,8 +146,22 @@ impl Tap {
             dropped,
             offered,
             worker,
+            finished,
+            patience,
         } = self;
         drop(tx);
+        if let Some(limit) = patience
+            && finished.recv_timeout(limit) == Err(RecvTimeoutError::Timeout)
+        {
+            return Closed {
+                outcome: Ok(format!(
+                    "{name}: left behind, still sending after {} s (its peer takes nothing)",
+                    limit.as_secs_f64()
+                )),
+                dropped,
+                offered,
+            };
+        }
         let outcome = worker
             .join()
             .unwrap_or(Err(TapError::Panicked { tap: name }));
@@ -261,5 +294,25 @@ mod tests {
             total.as_nanos() as f64 / 1e5
         );
         assert!(total < Duration::from_millis(500), "{total:?}");
+    }
+
+    /// A tap with patience that never finishes (a write to a hung peer) is left
+    /// behind after it, and says so; one that finishes in time reports its own.
+    #[test]
+    fn a_patient_close_leaves_a_hung_tap_behind_and_waits_for_a_quick_one() {
+        let hung = Tap::spawn("hung", 10, |_rx| {
+            std::thread::sleep(Duration::from_secs(3600));
+            Ok("never".into())
+        })
+        .unwrap()
+        .with_patience(Duration::from_millis(200));
+        let started = Instant::now();
+        let closed = hung.close();
+        assert!(started.elapsed() < Duration::from_secs(2));
+        assert!(closed.outcome.unwrap().contains("left behind"));
+        let quick = Tap::spawn("quick", 10, |rx| Ok(format!("{} items", rx.iter().count())))
+            .unwrap()
+            .with_patience(Duration::from_secs(5));
+        assert_eq!(quick.close().outcome.unwrap(), "0 items");
     }
 }

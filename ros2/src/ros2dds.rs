@@ -17,13 +17,17 @@
 use crate::rmw_zenoh::Qos;
 use crate::schema::MessageType;
 
-/// The zenoh key space of the gateway's graph, after the zenoh id.
-pub const ADMIN_SPACE: &str = "@ros2_lv";
+/// The zenoh key space of the gateway's graph, after the zenoh id: the name
+/// rmw_zenoh's graph uses too.
+pub use crate::rmw_zenoh::ADMIN_SPACE;
 
 /// What the gateway writes for `/` inside one chunk of a token.
 const SLASH: &str = "§";
 
-/// The key expression of a topic's data: the topic without its leading slash.
+/// The key expression of a topic's data: the topic without its leading slash,
+/// as the gateway keys it with its config's default `namespace: "/"`. A
+/// gateway configured with another namespace prefixes its keys with it and
+/// does not get these.
 pub fn topic_key(topic: &str) -> String {
     topic.strip_prefix('/').unwrap_or(topic).to_string()
 }
@@ -70,10 +74,10 @@ mod tests {
                 "8b20917502ee955ac4476e0266340d5c",
                 "/quadleg/leg0/joint_states",
                 &JOINT_STATE,
-                Qos::DEFAULT
+                Qos::SAMPLES
             ),
             format!(
-                "@/8b20917502ee955ac4476e0266340d5c/@ros2_lv/MP/quadleg§leg0§joint_states/sensor_msgs§msg§JointState/:1:0:0,10:typehash={};",
+                "@/8b20917502ee955ac4476e0266340d5c/@ros2_lv/MP/quadleg§leg0§joint_states/sensor_msgs§msg§JointState/:1:0:0,1000:typehash={};",
                 JOINT_STATE.type_hash()
             )
         );
