@@ -38,13 +38,15 @@ import tempfile
 TYPE_SUPPORTS = ("rosidl_typesupport_fastrtps_c", "rosidl_typesupport_introspection_c")
 MARKER = ".quadleg-build-interfaces"
 FIELD_TYPE = re.compile(r"^\s*([a-z][a-z0-9_]*)/([A-Z][A-Za-z0-9]*)")
+# A bare `Header` field is std_msgs/Header.
+BARE_HEADER = re.compile(r"^\s*Header\b")
 
 
 def venv_prefix() -> pathlib.Path:
     return pathlib.Path(sys.prefix)
 
 
-def dependencies(package: str, msgs: list[pathlib.Path]) -> list[str]:
+def direct_dependencies(package: str, msgs: list[pathlib.Path]) -> set[str]:
     """The other packages whose messages `msgs` use (`pkg/Type` fields)."""
     found = set()
     for msg in msgs:
@@ -52,11 +54,33 @@ def dependencies(package: str, msgs: list[pathlib.Path]) -> list[str]:
             m = FIELD_TYPE.match(line)
             if m and m.group(1) != package:
                 found.add(m.group(1))
-    # A `Header` field names std_msgs implicitly.
+            elif BARE_HEADER.match(line):
+                found.add("std_msgs")
+    return found
+
+
+def dependencies(package: str, msgs: list[pathlib.Path], shares: list[pathlib.Path]) -> list[str]:
+    """Every package `msgs` need, nested ones included (a Header brings
+    builtin_interfaces): a type's description names every type inside it, so
+    its library links all of their packages'. Each package's `.msg` files are
+    looked up in `shares`."""
+    found, todo = set(), direct_dependencies(package, msgs)
+    while todo:
+        dep = todo.pop()
+        if dep in found:
+            continue
+        found.add(dep)
+        for share in shares:
+            files = sorted((share / dep / "msg").glob("*.msg"))
+            if files:
+                todo |= direct_dependencies(dep, files) - found
+                break
+        else:
+            raise SystemExit(f"build_interfaces: {package} needs {dep}, which is neither in the venv nor built here")
     return sorted(found)
 
 
-def generate(package: str, root: pathlib.Path, msgs: list[pathlib.Path], out: pathlib.Path):
+def generate(package: str, root: pathlib.Path, msgs: list[pathlib.Path], out: pathlib.Path, share: list[pathlib.Path]):
     """Runs rosidl's generators as `rosidl generate` would. They are called
     directly: the wheels register each generator twice (an egg-info and a
     dist-info), which makes the `rosidl generate` command refuse to run."""
@@ -67,7 +91,8 @@ def generate(package: str, root: pathlib.Path, msgs: list[pathlib.Path], out: pa
     from rosidl_typesupport_introspection_c.cli import GenerateIntrospectionCTypesupport
 
     files = [f"{root}:{m.relative_to(root)}" for m in msgs]
-    includes = [str(venv_prefix() / "share")]
+    # The wheels' packages, and those built before this one in the same run.
+    includes = [str(venv_prefix() / "share"), *map(str, share)]
     generators = {
         "c": GenerateC("c"),
         "py": GeneratePython("py", typesupport_implementations=["rosidl_typesupport_c", *TYPE_SUPPORTS]),
@@ -89,12 +114,16 @@ class Compiler:
         self.includes += [f"-I{d}" for d in sorted((venv / "include").iterdir()) if d.is_dir()]
         self.link = [f"-L{self.lib}", f"-L{venv / 'lib'}", f"-Wl,-rpath,{venv / 'lib'}", "-Wl,-rpath,$ORIGIN"]
 
-    def shared(self, name: str, sources: list[pathlib.Path], libs: list[str], extra: list[str] = ()):
-        """Compiles `sources` into `lib/<name>`; C++ when any source is."""
+    def shared(self, name: str, sources: list[pathlib.Path], libs: list[str], extra: list[str] = (), python=False):
+        """Compiles `sources` into `lib/<name>`; C++ when any source is. A
+        library that does not call Python links with --no-undefined, so that a
+        missing library fails here, not at import (Python's own symbols come
+        from the interpreter that loads it)."""
         cxx = any(s.suffix == ".cpp" for s in sources)
         cmd = ["g++" if cxx else "gcc", "-shared", "-fPIC", "-O2", "-w"]
         cmd += (["-std=c++17"] if cxx else ["-std=c11"]) + self.includes + list(extra)
         cmd += [str(s) for s in sources] + ["-o", str(self.lib / name)] + self.link
+        cmd += [] if python else ["-Wl,--no-undefined"]
         cmd += [f"-l{lib}" for lib in libs]
         run(cmd)
 
@@ -110,8 +139,8 @@ def build_package(pkg_dir: pathlib.Path, prefix: pathlib.Path, work: pathlib.Pat
     msgs = sorted((pkg_dir / "msg").glob("*.msg"))
     if not msgs:
         raise SystemExit(f"build_interfaces: {pkg_dir} has no msg/*.msg")
-    deps = dependencies(package, msgs)
-    generate(package, pkg_dir, msgs, work)
+    deps = dependencies(package, msgs, [venv_prefix() / "share", prefix / "share"])
+    generate(package, pkg_dir, msgs, work, [prefix / "share"])
     cc = Compiler(prefix, work)
     gen = lambda kind: work / kind / package  # noqa: E731
     c_sources = sorted((gen("c") / "msg" / "detail").glob("*.c"))
@@ -129,12 +158,18 @@ def build_package(pkg_dir: pathlib.Path, prefix: pathlib.Path, work: pathlib.Pat
     cc.shared(
         f"lib{package}__rosidl_typesupport_introspection_c.so",
         sorted((gen("introspection_c") / "msg" / "detail").glob("*.c")),
-        [base] + [f"{d}__rosidl_typesupport_introspection_c" for d in deps] + ["rosidl_runtime_c"],
+        [base]
+        + [f"{d}__rosidl_typesupport_introspection_c" for d in deps]
+        + [f"{d}__rosidl_generator_c" for d in deps]
+        + ["rosidl_typesupport_introspection_c", "rosidl_runtime_c"],
     )
     cc.shared(
         f"lib{package}__rosidl_typesupport_c.so",
         sorted((gen("typesupport_c") / "msg").glob("*.cpp")),
-        [base] + [f"{d}__rosidl_typesupport_c" for d in deps] + ["rosidl_typesupport_c", "rosidl_runtime_c", "rcpputils", "rcutils"],
+        [base]
+        + [f"{d}__rosidl_typesupport_c" for d in deps]
+        + [f"{d}__rosidl_generator_c" for d in deps]
+        + ["rosidl_typesupport_c", "rosidl_runtime_c", "rcpputils", "rcutils"],
     )
     python = sysconfig.get_paths()["include"]
     import numpy
@@ -145,6 +180,7 @@ def build_package(pkg_dir: pathlib.Path, prefix: pathlib.Path, work: pathlib.Pat
         sorted((gen("py") / "msg").glob("*_s.c")),
         [base, f"{package}__rosidl_typesupport_c"] + [f"{d}__rosidl_generator_py" for d in deps] + [f"{d}__rosidl_generator_c" for d in deps] + ["rosidl_runtime_c", "rcutils"],
         py_flags,
+        python=True,
     )
     target = prefix / "python" / package
     shutil.copytree(gen("py") / "msg", target / "msg", ignore=shutil.ignore_patterns("*.c", "tmp"))
@@ -155,13 +191,16 @@ def build_package(pkg_dir: pathlib.Path, prefix: pathlib.Path, work: pathlib.Pat
         run(
             ["gcc", "-shared", "-fPIC", "-O2", "-w", *py_flags, *cc.includes, str(source), "-o", str(module)]
             + cc.link
-            + [f"-Wl,-rpath,{prefix / 'lib'}", f"-l{package}__rosidl_generator_py", f"-l{package}__{support}", f"-l{base}", "-lrosidl_runtime_c"]
+            # PREFIX/python/<package>/ to PREFIX/lib, wherever PREFIX ends up.
+            + ["-Wl,-rpath,$ORIGIN/../../lib", f"-l{package}__rosidl_generator_py", f"-l{package}__{support}", f"-l{base}", "-lrosidl_runtime_c"]
         )
     share = prefix / "share" / package / "msg"
     share.mkdir(parents=True)
     for f in (gen("c") / "msg").glob("*.json"):
         shutil.copy(f, share)
-    for m in msgs:
+    # The .msg files and their .idl translations: what a later package's
+    # generators read for a field of this one's types.
+    for m in [*msgs, *(gen("c") / "tmp" / "msg").glob("*.idl")]:
         shutil.copy(m, share)
     index = prefix / "share" / "ament_index" / "resource_index"
     for kind, text in [("packages", ""), ("rosidl_interfaces", "\n".join(f"msg/{m.name}" for m in msgs))]:
@@ -169,12 +208,32 @@ def build_package(pkg_dir: pathlib.Path, prefix: pathlib.Path, work: pathlib.Pat
         (index / kind / package).write_text(text)
 
 
+def check_tools() -> list[str]:
+    """What the build needs that is not there, each as a user would install it."""
+    missing = [tool for tool in ("gcc", "g++") if shutil.which(tool) is None]
+    if not (pathlib.Path(sysconfig.get_paths()["include"]) / "Python.h").is_file():
+        missing.append("Python's headers (python3-dev)")
+    for module, wheel in [("numpy", "numpy"), ("rosidl_generator_py", "ros-kilted-sensor-msgs"), ("catkin_pkg", "catkin_pkg")]:
+        try:
+            __import__(module)
+        except ImportError:
+            missing.append(f"{module} (pip install {wheel})")
+    return missing
+
+
 def main(argv: list[str]) -> int:
     if len(argv) < 2:
         print(__doc__, file=sys.stderr)
         return 2
     prefix = pathlib.Path(argv[0]).resolve()
-    os.environ.setdefault("AMENT_PREFIX_PATH", str(venv_prefix()))
+    # The venv's generators first, before any sourced ROS 2 install's.
+    os.environ["AMENT_PREFIX_PATH"] = os.pathsep.join(
+        p for p in [str(venv_prefix()), os.environ.get("AMENT_PREFIX_PATH", "")] if p
+    )
+    missing = check_tools()
+    if missing:
+        print(f"build_interfaces: missing {', '.join(missing)}", file=sys.stderr)
+        return 1
     if prefix.exists() and not (prefix / MARKER).is_file():
         print(f"build_interfaces: {prefix} exists and was not made by this script; not replacing it", file=sys.stderr)
         return 1
@@ -188,6 +247,8 @@ def main(argv: list[str]) -> int:
                 build_package(pathlib.Path(pkg).resolve(), fresh, pathlib.Path(work))
         if prefix.exists():
             old = prefix.with_name(f".{prefix.name}.old")
+            if (old / MARKER).is_file():
+                shutil.rmtree(old)  # an earlier run's, stopped before it removed it
             prefix.rename(old)
             fresh.rename(prefix)
             shutil.rmtree(old)
