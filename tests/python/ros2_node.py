@@ -15,7 +15,7 @@ ros2/build_interfaces.py built (PYTHONPATH and LD_LIBRARY_PATH).
   type supports announce;
 - after N joint states (or --timeout), subscribes to /robot_description as a
   node that joins late would (transient local, depth 1), waits for the URDF,
-  and writes what it got to FILE as JSON.
+  then again as a second late node, and writes what it got to FILE as JSON.
 
 `bench --leg LEG --count N --out FILE`: the latency of the leg's metrics from
 their publication on iceoryx2 (their `t`, CLOCK_MONOTONIC) to this node's
@@ -45,6 +45,12 @@ def say(word):
 
 # ROS 2's default (reliable, volatile), with a deeper queue of the node's own.
 DEFAULT = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+# What a subscriber that wants every sample asks for: keep all. With keep last,
+# a Python callback that falls 1000 messages behind (a busy machine, 5 topics
+# at 1 kHz) loses the oldest in its own queue.
+EVERY = QoSProfile(
+    history=HistoryPolicy.KEEP_ALL, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE
+)
 # As a late-joining node asks for the robot description.
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
@@ -74,6 +80,16 @@ def transform(t):
     return [t.child_frame_id, t.header.frame_id, tr.x, tr.y, tr.z, r.x, r.y, r.z, r.w]
 
 
+def as_json(m):
+    if isinstance(m, JointState):
+        return [stamp_ns(m.header), list(m.name), list(m.position), list(m.velocity), list(m.effort)]
+    if isinstance(m, PointStamped):
+        return [stamp_ns(m.header), m.header.frame_id, m.point.x, m.point.y, m.point.z]
+    if isinstance(m, TFMessage):
+        return [transform(t) for t in m.transforms]
+    return {f: plain(getattr(m, f)) for f in m.get_fields_and_field_types() if f != "header"}
+
+
 def spin_until(node, done, timeout):
     deadline = time.monotonic() + timeout
     while not done() and time.monotonic() < deadline:
@@ -87,27 +103,21 @@ def listen(a):
     leg_topics = topics(a.leg)
     joint_states = f"/quadleg/{a.leg}/joint_states"
 
-    def keep(name):
-        def on(m):
-            if isinstance(m, JointState):
-                got[name].append([stamp_ns(m.header), list(m.name), list(m.position), list(m.velocity), list(m.effort)])
-            elif isinstance(m, PointStamped):
-                got[name].append([stamp_ns(m.header), m.header.frame_id, m.point.x, m.point.y, m.point.z])
-            elif isinstance(m, TFMessage):
-                got[name].append([transform(t) for t in m.transforms])
-            elif isinstance(m, LegMetrics):
-                got[name].append({f: plain(getattr(m, f)) for f in m.get_fields_and_field_types() if f != "header"})
-
-        return on
-
-    subs = [node.create_subscription(ty, name, keep(name), DEFAULT) for name, ty in leg_topics.items()]
+    # The callbacks only keep the messages; they are read after the run.
+    subs = [node.create_subscription(ty, name, got[name].append, EVERY) for name, ty in leg_topics.items()]
     incompatible, mismatched = [], []
     events = SubscriptionEventCallbacks(incompatible_qos=lambda e: incompatible.append(e.last_policy_kind.name))
     node.create_subscription(
         JointState, joint_states, lambda m: mismatched.append(1), LATCHED, event_callbacks=events
     )
+    # A reader that asks only for best effort: had the gateway made its writer
+    # from this reader's QoS rather than from the bridge's announcement, the
+    # graph would show a best-effort publisher.
+    best_effort = QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT, durability=DurabilityPolicy.VOLATILE)
+    node.create_subscription(PointStamped, f"/quadleg/{a.leg}/foot", lambda m: None, best_effort)
     if not spin_until(node, lambda: all(s.get_publisher_count() > 0 for s in subs), a.timeout):
-        say("no publishers")
+        names = [s.topic_name for s in subs if s.get_publisher_count() == 0]
+        raise SystemExit(f"no publisher of {names} within {a.timeout} s")
     say("ready")
     spin_until(node, lambda: len(got[joint_states]) >= a.count, a.timeout)
     # Whatever is still on its way.
@@ -133,8 +143,12 @@ def listen(a):
     urdf = []
     late.create_subscription(String, "/robot_description", lambda m: urdf.append(m.data), LATCHED)
     spin_until(late, lambda: bool(urdf), 10.0)
+    # And a second one: the gateway's transient-local writer kept it.
+    later = Node("quadleg_test_later")
+    later.create_subscription(String, "/robot_description", lambda m: urdf.append(m.data), LATCHED)
+    spin_until(later, lambda: len(urdf) > 1, 10.0)
     result = {
-        "topics": got,
+        "topics": {name: [as_json(m) for m in ms] for name, ms in got.items()},
         "graph": graph,
         "listed": listed,
         "own": own,

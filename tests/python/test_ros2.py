@@ -188,8 +188,9 @@ def test_a_node_that_joins_later_gets_the_urdf(bridge, router):
 def test_a_hung_or_dead_ros_side_costs_the_leg_nothing_under_load(slave, plant, bridge, router_process, cpu_load, fate):
     """The router ROS 2's nodes use hangs (SIGSTOP) or dies before a run at full
     speed, with both cores busy: the iceoryx2 side loses no record, and the
-    bridge's own subscribers get every one. The ROS 2 view loses what it must,
-    and says so when the bridge stops."""
+    bridge's own subscribers get every one. The bridge then stops cleanly while
+    the router is still hung or gone, with the ROS 2 view's account. (The
+    rmw_zenoh wire; the DDS wire's ROS 2 session is the same code.)"""
     leg = unique_leg("rosload")
     plant(leg)
     b = bridge("--ros2", "--ros2-router", f"tcp/127.0.0.1:{router_process.port}")
@@ -206,13 +207,20 @@ def test_a_hung_or_dead_ros_side_costs_the_leg_nothing_under_load(slave, plant, 
             time.sleep(0.01)
         assert [r[2] for r in got.records] == list(range(3000))
     assert cpu_load.poll() is None, "the load ran throughout"
-    if fate == "stopped":
-        router_process.send_signal(signal.SIGCONT)
+    # The bridge stops while the router is still hung or gone, cleanly and
+    # within the ROS 2 view's patience (2 s), with the view's account.
     started = time.monotonic()
     assert b.kill(signal.SIGTERM) == 0
-    assert time.monotonic() - started < 15
-    summary = [line for line in b.proc.stderr.read().splitlines() if "ROS 2 view" in line]
-    assert summary and "samples of 1 legs published" in summary[-1], summary
+    assert time.monotonic() - started < 5
+    last = [line for line in b.proc.stderr.read().splitlines() if "ROS 2 view" in line][-1]
+    published = re.fullmatch(r"quadleg-bridge: ROS 2 view \(rmw_zenoh, domain 0\): \d+ samples of 1 legs published", last)
+    if fate == "stopped":
+        # Its thread may be in a socket write to the hung router (once the
+        # kernel's send buffer is full): then it is left behind.
+        left = "quadleg-bridge: ROS 2 view: left behind, still sending after 2 s (its peer takes nothing)"
+        assert published or last == left, last
+    else:
+        assert published, last
 
 
 def test_without_a_router_the_bridge_says_where_it_looked(bridge):
@@ -251,7 +259,9 @@ def dds_machine(workdir):
         lab.create()
         port = free_port()
         config = documented("ros2.md", "dds-router")
-        config = config.replace("tcp/127.0.0.1:7447", f"tcp/{lab.lab_ip}:{port}").replace("domain: 0,", f"domain: {DOMAIN},")
+        for documented_value, ours in [("tcp/127.0.0.1:7447", f"tcp/{lab.lab_ip}:{port}"), ("domain: 0,", f"domain: {DOMAIN},")]:
+            assert documented_value in config, f"docs/ros2.md's router config has no `{documented_value}`"
+            config = config.replace(documented_value, ours)
         path = Path(workdir) / "router.json5"
         path.write_text(config)
         # DDS on the namespace's loopback only, as docs/ros2.md keeps it on one machine.
@@ -309,6 +319,8 @@ def test_an_rclpy_node_on_fast_dds_receives_every_sample_and_the_urdf(dds_lab, i
         try:
             node.expect("ready", 30)
             gateway_subscribed(dds_lab, [*(f"quadleg/{leg}/{n}" for n in TYPES), "tf"])
+            with zenoh.open(zenoh_client_config(dds_lab.endpoint)) as z:
+                announced = [str(r.ok.key_expr) for r in z.liveliness().get("@/*/@ros2_lv/MP/**", timeout=2.0) if r.ok]
             paced(s, 0.0, 3.0)
             node.expect("done", 60)
         finally:
@@ -323,6 +335,11 @@ def test_an_rclpy_node_on_fast_dds_receives_every_sample_and_the_urdf(dds_lab, i
         [pub] = got["graph"][name]
         assert (pub["type"], pub["hash"]) == (ros_type, shipped_hash(ros_type)), name
         assert (pub["reliability"], pub["durability"]) == ("RELIABLE", "VOLATILE"), name
+    # The bridge's announcement, as the gateway got it: its QoS and type hash
+    # are what the gateway's writers took (the best-effort and the
+    # transient-local readers did not set them).
+    token = f"/@ros2_lv/MP/quadleg§{leg}§joint_states/sensor_msgs§msg§JointState/:1:0:0,1000:typehash={shipped_hash(TYPES['joint_states'])};"
+    assert [t for t in announced if t.startswith("@/") and t.endswith(token)], announced
     # rclpy's own type supports for the two packages build_interfaces.py built
     # announce the hashes the bridge computed.
     for ros_type in ("quadleg_msgs/msg/LegMetrics", "tf2_msgs/msg/TFMessage"):
@@ -354,8 +371,8 @@ def test_an_rclpy_node_on_fast_dds_receives_every_sample_and_the_urdf(dds_lab, i
     # "QoS compatibilities").
     assert got["mismatched"] == 0
     assert any("DURABILITY" in policy for policy in got["incompatible"]), got["incompatible"]
-    # A node that joined after the run got the URDF.
-    assert got["urdf"] == [(ROOT / "urdf/quadleg_leg.urdf").read_text()]
+    # Two nodes that joined after the run, one after the other, got the URDF.
+    assert got["urdf"] == [(ROOT / "urdf/quadleg_leg.urdf").read_text()] * 2
     assert b.proc.poll() is None
 
 

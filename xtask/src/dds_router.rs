@@ -23,13 +23,28 @@ pub fn install() -> Result<PathBuf> {
     Ok(target.join("debug").join("quadleg-dds-router"))
 }
 
-/// Whether bindgen will find a libclang: Debian's `libclang-dev` puts one
-/// under each LLVM version's directory.
+/// Whether bindgen will find a libclang: where `LIBCLANG_PATH` says, under an
+/// LLVM version's directory (Debian's `libclang-dev`), or as libclang1's
+/// `/usr/lib/<triplet>/libclang-<version>.so.<n>`.
 fn has_libclang() -> bool {
+    let named = |dir: &Path, versioned: bool| {
+        dir.read_dir().is_ok_and(|entries| {
+            entries.flatten().any(|e| {
+                let name = e.file_name().to_string_lossy().into_owned();
+                name == "libclang.so"
+                    || (versioned && name.starts_with("libclang-") && name.contains(".so"))
+            })
+        })
+    };
+    if let Some(dir) = std::env::var_os("LIBCLANG_PATH") {
+        return named(Path::new(&dir), true);
+    }
     let Ok(dirs) = Path::new("/usr/lib").read_dir() else {
         return false;
     };
-    dirs.flatten()
-        .filter(|d| d.file_name().to_string_lossy().starts_with("llvm-"))
-        .any(|d| d.path().join("lib/libclang.so").exists())
+    dirs.flatten().any(|d| {
+        let name = d.file_name().to_string_lossy().into_owned();
+        (name.starts_with("llvm-") && named(&d.path().join("lib"), false))
+            || (name.ends_with("-linux-gnu") && named(&d.path(), true))
+    })
 }
