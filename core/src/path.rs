@@ -98,7 +98,7 @@ impl Path {
         let phi = PI * (1.0 - s / sf);
         let phi_d = -PI * sd / sf;
         let phi_dd = -PI * sdd / sf;
-        let (sin, cos) = phi.sin_cos();
+        let (sin, cos) = quadleg_leg::math::sin_cos(phi);
         let (h, half) = (self.height, 0.5 * self.length);
         Reference {
             p: self.start + self.lift * (h * sin) + self.step * (half * (1.0 + cos)),

@@ -5,6 +5,7 @@
 use std::f64::consts::{PI, TAU};
 
 use crate::error::Error;
+use crate::math;
 use crate::{Leg, Mat3, Vec3};
 
 /// The sines and cosines every kinematic and dynamic term is built from.
@@ -24,9 +25,9 @@ impl Trig {
     /// Three `sin_cos` calls; θ2+θ3 comes from the angle-sum identities.
     #[inline]
     pub fn new(q: &Vec3) -> Self {
-        let (s1, c1) = q.x.sin_cos();
-        let (s2, c2) = q.y.sin_cos();
-        let (s3, c3) = q.z.sin_cos();
+        let (s1, c1) = math::sin_cos(q.x);
+        let (s2, c2) = math::sin_cos(q.y);
+        let (s3, c3) = math::sin_cos(q.z);
         Self {
             s1,
             c1,
@@ -128,7 +129,7 @@ pub fn ik(leg: &Leg, p: &Vec3) -> Result<Vec3, Error> {
         });
     }
     let r = -radial_sq.sqrt();
-    let theta1 = p.y.atan2(p.x) - l1.atan2(r);
+    let theta1 = math::atan2(p.y, p.x) - math::atan2(l1, r);
     let cos3 = (r * r + p.z * p.z - l2 * l2 - l3 * l3) / (2.0 * l2 * l3);
     if !(-1.0 - REACH_TOLERANCE..=1.0 + REACH_TOLERANCE).contains(&cos3) {
         return Err(Error::Unreachable {
@@ -140,8 +141,9 @@ pub fn ik(leg: &Leg, p: &Vec3) -> Result<Vec3, Error> {
             },
         });
     }
-    let theta3 = cos3.clamp(-1.0, 1.0).acos();
-    let theta2 = p.z.atan2(r) - (l3 * theta3.sin()).atan2(l2 + l3 * theta3.cos());
+    let theta3 = math::acos(cos3.clamp(-1.0, 1.0));
+    let theta2 =
+        math::atan2(p.z, r) - math::atan2(l3 * math::sin(theta3), l2 + l3 * math::cos(theta3));
     Ok(Vec3::new(theta1, theta2, theta3))
 }
 

@@ -2,7 +2,8 @@
 //!
 //! Everything here follows docs/model.md §1–2 exactly: [`leg`] holds the parameters,
 //! [`kinematics`] and [`dynamics`] are pure functions of `(leg, q, q̇)`, and
-//! [`integrate`] advances the leg under a held torque with classical RK4.
+//! [`integrate`] advances the leg under a held torque with classical RK4, and
+//! [`math`] is every transcendental function they call, the same bits everywhere.
 //! Nothing allocates on the heap per step, and nothing here does I/O or has a
 //! feature: every product links the same science.
 
@@ -11,6 +12,7 @@ pub mod error;
 pub mod integrate;
 pub mod kinematics;
 pub mod leg;
+pub mod math;
 pub mod urdf;
 
 pub use error::Error;

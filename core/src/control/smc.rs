@@ -59,7 +59,7 @@ impl Smc {
         let q_err = q - reference.q;
         let qd_err = qd - reference.qd;
         let s = qd_err + self.cfg.lambda.component_mul(&q_err);
-        let switching = (s / self.cfg.boundary_layer).map(f64::tanh);
+        let switching = (s / self.cfg.boundary_layer).map(quadleg_leg::math::tanh);
         let qdd = reference.qdd
             - self.cfg.lambda.component_mul(&qd_err)
             - self.cfg.switching_gain().component_mul(&switching);
