@@ -1,9 +1,11 @@
 """Every platform's binary, run: the FMUs carry x86_64-linux, aarch64-linux and
 x86_64-windows binaries, and the FMI host built for each platform
 (`testkit/src/bin/quadleg-fmi-host.rs`) runs the same call sequences through
-them, natively, under qemu-user and under Wine. Every number must equal the
-native run's to 1e-12 of its signal's size; the misuse cases must give the same
-statuses and messages. The aarch64 plant and runner run under qemu in real time.
+them, natively, under qemu-user and under Wine, and the native host again under
+qemu-x86_64 on a CPU without FMA (glibc would pick other code there; the
+model's own math does not). Every number must be the native run's, bit for bit;
+the misuse cases must give the same statuses and messages. The aarch64 plant
+and runner run under qemu in real time.
 
 `cargo xtask test` builds the hosts and says where they are in QUADLEG_PLATFORMS."""
 
@@ -11,6 +13,7 @@ import contextlib
 import json
 import os
 import re
+import shutil
 import struct
 import subprocess
 import threading
@@ -27,11 +30,8 @@ PLATFORMS = json.loads(os.environ.get("QUADLEG_PLATFORMS", "{}"))
 TUPLES = ["x86_64-linux", "aarch64-linux", "x86_64-windows"]
 FMI2_FOLDER = {"x86_64-linux": "linux64", "aarch64-linux": "aarch64-linux", "x86_64-windows": "win64"}
 EXTENSION = {"x86_64-linux": "so", "aarch64-linux": "so", "x86_64-windows": "dll"}
-# The relative agreement each platform must reach with the native run.
-RELATIVE = 1e-12
-# A running extreme of a signal carries that signal's rounding, not its own: the
-# overshoot (a maximum of ±e, often near zero) is judged on the scale of e.
-SCALE_OF = {f"overshoot[{i}]": f"e[{i}]" for i in (1, 2, 3)}
+# An x86-64 CPU without FMA (or AVX), for qemu-x86_64's `-cpu`.
+NO_FMA_CPU = "Nehalem"
 # Seconds an emulated run may take before the test calls it hung.
 LIMIT = 600
 
@@ -159,9 +159,20 @@ def unpacked(tmp_path_factory):
     return out
 
 
+def host_of(platform):
+    """The FMI host of `platform`; `x86_64-linux-no-fma` is the native one under
+    qemu-x86_64 on a CPU without FMA."""
+    if platform == "x86_64-linux-no-fma":
+        h = hosts()["x86_64-linux"]
+        qemu = shutil.which("qemu-x86_64")
+        assert qemu, "qemu-x86_64 is missing (Debian's qemu-user)"
+        return {**h, "runner": [qemu, "-cpu", NO_FMA_CPU, *h["runner"]]}
+    return hosts()[platform]
+
+
 def host(platform, *args):
     """Runs the FMI host of `platform` with `args` (paths as that platform writes them)."""
-    h = hosts()[platform]
+    h = host_of(platform)
     wine = platform == "x86_64-windows"
     argv = [f"Z:{a}" if wine and isinstance(a, Path) else str(a) for a in args]
     env = {**os.environ, **h["env"]}
@@ -185,28 +196,21 @@ def numbers(lines):
 
 
 def agree(native, other, platform):
-    """Every number within RELATIVE of its column's largest native magnitude;
-    every other line equal. Returns the largest relative difference seen."""
+    """Every number the native run's, bit for bit (both print each double in
+    its shortest exact form); every other line equal. Returns how many numbers
+    were compared."""
     a, wa = numbers(native)
     b, wb = numbers(other)
     assert wa == wb, f"{platform}: the run's other lines differ"
     assert a.keys() == b.keys(), f"{platform}: not the same steps"
-    width = max(len(v) for v in a.values())
-    scale = [max((abs(v[i]) for v in a.values() if i < len(v)), default=0.0) or 1.0 for i in range(width)]
-    names = [w for w in wa if w.startswith("outputs ")]
-    outputs = names[0].split(" ")[1:] if names else []
-    for i, name in enumerate(outputs):
-        if name in SCALE_OF:
-            scale[i] = max(scale[i], scale[outputs.index(SCALE_OF[name])])
-    worst = 0.0
+    compared = 0
     for tag, xs in a.items():
         ys = b[tag]
         assert len(xs) == len(ys), tag
         for i, (x, y) in enumerate(zip(xs, ys)):
-            d = abs(x - y) / scale[i]
-            worst = max(worst, d)
-            assert d <= RELATIVE, f"{platform}: {tag} column {i}: {y!r} vs native {x!r}"
-    return worst
+            assert struct.pack("<d", x) == struct.pack("<d", y), f"{platform}: {tag} column {i}: {y!r} vs native {x!r}"
+        compared += len(xs)
+    return compared
 
 
 @pytest.fixture(scope="module")
@@ -228,20 +232,23 @@ def test_the_native_host_reproduces_the_study(native_runs, study, controller):
         assert last[columns.index(key)] == run[key], key
 
 
-@pytest.mark.parametrize("platform", ["aarch64-linux", "x86_64-windows"])
+OTHERS = ["aarch64-linux", "x86_64-windows", "x86_64-linux-no-fma"]
+
+
+@pytest.mark.parametrize("platform", OTHERS)
 @pytest.mark.parametrize("controller", ["SMC", "TJ", "ATJ"])
-def test_each_platform_runs_the_nominal_run_as_native(unpacked, native_runs, platform, controller):
+def test_each_platform_runs_the_nominal_run_bit_for_bit_as_native(unpacked, native_runs, platform, controller):
     other = host(platform, "run", unpacked["QuadLegController"], controller)
-    worst = agree(native_runs[controller], other, platform)
-    print(f"{platform} {controller}: largest relative difference {worst:.3g}")
+    compared = agree(native_runs[controller], other, platform)
+    print(f"{platform} {controller}: {compared} numbers, every one the native run's")
 
 
-@pytest.mark.parametrize("platform", ["aarch64-linux", "x86_64-windows"])
-def test_each_platform_runs_the_plant_fmu_gauss_seidel_loop_as_native(unpacked, platform):
+@pytest.mark.parametrize("platform", OTHERS)
+def test_each_platform_runs_the_plant_fmu_gauss_seidel_loop_bit_for_bit_as_native(unpacked, platform):
     args = ("system", unpacked["QuadLegController"], unpacked["QuadLegPlant"], "ATJ")
     native = host("x86_64-linux", *args)
-    worst = agree(native, host(platform, *args), platform)
-    print(f"{platform} Gauss-Seidel: largest relative difference {worst:.3g}")
+    compared = agree(native, host(platform, *args), platform)
+    print(f"{platform} Gauss-Seidel: {compared} numbers, every one the native run's")
 
 
 @pytest.fixture(scope="module")
@@ -300,14 +307,14 @@ def test_each_platform_refuses_the_misuse_cases_as_native(unpacked, native_misus
 def test_shm_mode_works_on_windows_against_the_windows_plant_process(unpacked, native_runs):
     """iceoryx2 0.10 supports Windows: the FMU's DLL in shm mode, driven by the
     Windows host, against `quadleg-plant.exe`, both under Wine, gives the native
-    embedded run's numbers (the plant is the same RK4)."""
+    embedded run's numbers, bit for bit (the plant is the same RK4)."""
     h = hosts()["x86_64-windows"]
     leg = f"win{uuid.uuid4().hex[:8]}"
     with serving(h["runner"] + [PLATFORMS["windows_plant"], "--leg", leg], {**os.environ, **h["env"]}):
         other = host("x86_64-windows", "shm", unpacked["QuadLegController"], leg, "ATJ")
     native = [l for l in native_runs["ATJ"] if not l.startswith("state ")]
-    worst = agree(native, other, "x86_64-windows shm")
-    print(f"x86_64-windows shm: largest relative difference {worst:.3g}")
+    compared = agree(native, other, "x86_64-windows shm")
+    print(f"x86_64-windows shm: {compared} numbers, every one the native run's")
 
 
 @pytest.fixture(scope="module", autouse=True)
