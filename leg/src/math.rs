@@ -4,9 +4,9 @@
 //! FMA variant by CPU at run time), so with them the same FMU gave other bits
 //! on another machine. With these, the study, the map, both FMUs and the plant
 //! process compute the same bits on x86-64 (with or without FMA), aarch64 and
-//! Windows. `leg/tests/math_accuracy.rs` holds each to within 1 ulp of the
-//! exact value (faithfully rounded) over the ranges the model reaches and
-//! beyond.
+//! Windows. `leg/tests/math_accuracy.rs` holds each to the exact value over
+//! the ranges the model reaches and beyond: sin, cos and acos within 1 ulp,
+//! atan2 and tanh within the 1.07 and 1.21 ulps musl's algorithms reach.
 //!
 //! The model calls nothing else that rounds: `sqrt` and the arithmetic are
 //! IEEE-exact everywhere, and Rust never fuses a multiply and an add unasked.

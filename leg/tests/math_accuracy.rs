@@ -2,7 +2,8 @@
 //! (mpmath at 200 bits, written by tests/python/math_reference.py) gives, for
 //! every case, the correctly rounded double r and where the exact value lies
 //! from it in ulps of r. The error of a result y is then |(y − r)/ulp(r) −
-//! offset| ulps, and each function is held to its bound.
+//! offset| ulps (in the smaller spacing where r is a power of two), and each
+//! function is held to its bound.
 //!
 //! sin, cos and acos are within 1 ulp everywhere in the table (faithfully
 //! rounded). libm's atan2 and tanh are not quite: musl's algorithms reach 1.07
@@ -21,6 +22,13 @@ fn value(hex: &str) -> f64 {
 /// The spacing of doubles at r's magnitude, upwards.
 fn ulp(r: f64) -> f64 {
     r.abs().next_up() - r.abs()
+}
+
+/// The spacing below |r|: half the upward one at a power of two. Errors are
+/// measured in it, so that a result or an exact value just under a power of
+/// two is not judged in ulps twice their size.
+fn ulp_below(r: f64) -> f64 {
+    r.abs() - r.abs().next_down()
 }
 
 /// Each function's largest error, in ulps, that the test accepts.
@@ -49,8 +57,9 @@ fn every_function_is_within_its_bound_of_the_exact_value() {
         };
         let r = value(f[1 + arity]);
         let offset: f64 = f[2 + arity].parse().expect("an offset in ulps");
-        // y − r is exact for neighbours, and ulp(r) a power of two.
-        let error = ((got - r) / ulp(r) - offset).abs();
+        // y − r is exact for neighbours, and both spacings powers of two.
+        let error = ((got - r) - offset * ulp(r)).abs() / ulp_below(r).min(ulp(r));
+        assert!(!error.is_nan(), "{name}({:?}) = {got}", &f[1..1 + arity]);
         cases += 1;
         let entry = worst.entry(name).or_insert((0.0, String::new()));
         if error > entry.0 {

@@ -58,9 +58,9 @@ def rounded(v, mp):
     import math
 
     with mp.workprec(53):
-        r = +v
-    offset = (v - r) / math.ulp(float(r))
-    return float(r), f"{float(offset):+.6f}"
+        r = float(+v)
+    offset = (v - mp.mpf(r)) / math.ulp(r)
+    return r, f"{float(offset):+.6f}"
 
 
 def lines():

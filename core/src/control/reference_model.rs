@@ -42,6 +42,11 @@ fn expm(a: &Matrix3<f64>) -> Matrix3<f64> {
     let norm = (0..3)
         .map(|j| a.column(j).iter().map(|x| x.abs()).sum::<f64>())
         .fold(0.0, f64::max);
+    // An infinite or NaN entry (a huge ω_n) has no exponential to compute:
+    // NaN, which the run then reports, rather than halving forever.
+    if !norm.is_finite() {
+        return Matrix3::from_element(f64::NAN);
+    }
     // Halving is exact: the scaled matrix carries A's bits.
     let (mut scaled, mut squarings) = (*a, 0);
     let mut scaled_norm = norm;
@@ -133,6 +138,14 @@ mod tests {
             ) * t;
             assert!((expm(&a) - a.exp()).abs().max() <= 1e-14 * scale);
         }
+    }
+
+    #[test]
+    fn a_matrix_too_large_to_exponentiate_is_nan_not_a_hang() {
+        let (phi, gamma) = discretise(1e200, 0.7, 0.001);
+        assert!(phi.iter().chain(gamma.iter()).all(|x| x.is_nan()));
+        let finite_but_huge = expm(&(Matrix3::identity() * 1e300));
+        assert!(finite_but_huge[(0, 0)].is_infinite() || finite_but_huge[(0, 0)].is_nan());
     }
 
     #[test]
