@@ -146,31 +146,22 @@ def build_package(pkg_dir: pathlib.Path, prefix: pathlib.Path, work: pathlib.Pat
     c_sources = sorted((gen("c") / "msg" / "detail").glob("*.c"))
     base = f"{package}__rosidl_generator_c"
     cc.shared(f"lib{base}.so", c_sources, [f"{d}__rosidl_generator_c" for d in deps] + ["rosidl_runtime_c", "rcutils"])
-    cc.shared(
-        f"lib{package}__rosidl_typesupport_fastrtps_c.so",
-        sorted((gen("fastrtps_c") / "msg" / "detail").glob("*.cpp")),
-        [base]
-        + [f"{d}__rosidl_typesupport_fastrtps_c" for d in deps]
-        + [f"{d}__rosidl_generator_c" for d in deps]
-        + ["rosidl_typesupport_fastrtps_c", "rosidl_runtime_c", "fastcdr", "rcutils"],
-        [f"-DROSIDL_TYPESUPPORT_FASTRTPS_C_BUILDING_DLL_{package}"],
-    )
-    cc.shared(
-        f"lib{package}__rosidl_typesupport_introspection_c.so",
-        sorted((gen("introspection_c") / "msg" / "detail").glob("*.c")),
-        [base]
-        + [f"{d}__rosidl_typesupport_introspection_c" for d in deps]
-        + [f"{d}__rosidl_generator_c" for d in deps]
-        + ["rosidl_typesupport_introspection_c", "rosidl_runtime_c"],
-    )
-    cc.shared(
-        f"lib{package}__rosidl_typesupport_c.so",
-        sorted((gen("typesupport_c") / "msg").glob("*.cpp")),
-        [base]
-        + [f"{d}__rosidl_typesupport_c" for d in deps]
-        + [f"{d}__rosidl_generator_c" for d in deps]
-        + ["rosidl_typesupport_c", "rosidl_runtime_c", "rcpputils", "rcutils"],
-    )
+    # Each type support library: its sources, the package's C library, the
+    # same type support of every package it needs, and its runtime.
+    supports = [
+        ("rosidl_typesupport_fastrtps_c", "fastrtps_c", "msg/detail/*.cpp", ["fastcdr", "rcutils"],
+         [f"-DROSIDL_TYPESUPPORT_FASTRTPS_C_BUILDING_DLL_{package}"]),
+        ("rosidl_typesupport_introspection_c", "introspection_c", "msg/detail/*.c", [], []),
+        ("rosidl_typesupport_c", "typesupport_c", "msg/*.cpp", ["rcpputils", "rcutils"], []),
+    ]
+    for support, generated, sources, runtime, flags in supports:
+        cc.shared(
+            f"lib{package}__{support}.so",
+            sorted(gen(generated).glob(sources)),
+            [base, *(f"{d}__{support}" for d in deps), *(f"{d}__rosidl_generator_c" for d in deps),
+             support, "rosidl_runtime_c", *runtime],
+            flags,
+        )
     python = sysconfig.get_paths()["include"]
     import numpy
 
