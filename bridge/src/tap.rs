@@ -117,14 +117,11 @@ impl Tap {
         self
     }
 
-    /// Tells the tap a leg appeared; not a sample, so not counted. A tap with
-    /// no room then learns of the leg from its first sample instead.
-    pub fn appeared(&mut self, leg: &Arc<str>) {
-        let _ = self.tx.try_send(Item {
-            leg: Arc::clone(leg),
-            sample: None,
-            time_ns: unix_time_ns(),
-        });
+    /// Hands the tap a leg's announcement (`sample: None`); not a sample, so
+    /// not counted. A tap with no room learns of the leg from its first sample
+    /// instead.
+    fn announce(&mut self, item: Item) {
+        let _ = self.tx.try_send(item);
     }
 
     /// Hands `item` to the tap, or counts it lost if the tap has no room. Never blocks.
@@ -195,8 +192,13 @@ impl Taps {
 
     /// Tells every tap that `leg` appeared.
     pub fn appeared(&mut self, leg: &Arc<str>) {
+        let item = Item {
+            leg: Arc::clone(leg),
+            sample: None,
+            time_ns: unix_time_ns(),
+        };
         for tap in &mut self.0 {
-            tap.appeared(leg);
+            tap.announce(item.clone());
         }
     }
 
