@@ -19,18 +19,23 @@ pub struct ReferenceModel {
 /// Φ = e^{AT} and Γ = A⁻¹(Φ − I)B, computed together as one exponential of the
 /// augmented matrix [[A, B], [0, 0]]·T (Van Loan), which needs no inverse of A.
 pub fn discretise(omega_n: f64, zeta: f64, period: f64) -> (Matrix2<f64>, Vector2<f64>) {
-    let w2 = omega_n * omega_n;
-    #[rustfmt::skip]
-    let augmented = Matrix3::new(
-        0.0, 1.0, 0.0,
-        -w2, -2.0 * zeta * omega_n, w2,
-        0.0, 0.0, 0.0,
-    ) * period;
-    let e = expm(&augmented);
+    let e = expm(&augmented(omega_n, zeta, period));
     (
         Matrix2::new(e[(0, 0)], e[(0, 1)], e[(1, 0)], e[(1, 1)]),
         Vector2::new(e[(0, 2)], e[(1, 2)]),
     )
+}
+
+/// [[A, B], [0, 0]]·T for one axis: A = [[0, 1], [−ω_n², −2ζω_n]], B = [0, ω_n²].
+fn augmented(omega_n: f64, zeta: f64, period: f64) -> Matrix3<f64> {
+    let w2 = omega_n * omega_n;
+    #[rustfmt::skip]
+    let m = Matrix3::new(
+        0.0, 1.0, 0.0,
+        -w2, -2.0 * zeta * omega_n, w2,
+        0.0, 0.0, 0.0,
+    );
+    m * period
 }
 
 /// e^A by scaling and squaring a Taylor series: A/2^s with ‖A/2^s‖₁ ≤ 1/2, its
@@ -130,12 +135,7 @@ mod tests {
                 (gamma - want_gamma).abs().max() <= 1e-14 * scale,
                 "{omega_n} {zeta} {t}"
             );
-            #[rustfmt::skip]
-            let a = Matrix3::new(
-                0.0, 1.0, 0.0,
-                -scale, -2.0 * zeta * omega_n, scale,
-                0.0, 0.0, 0.0,
-            ) * t;
+            let a = augmented(omega_n, zeta, t);
             assert!((expm(&a) - a.exp()).abs().max() <= 1e-14 * scale);
         }
     }
