@@ -1,7 +1,10 @@
-//! Benchmarks for one forward-dynamics evaluation and one RK4 control period.
+//! Benchmarks for one forward-dynamics evaluation and one RK4 control period,
+//! scalar and in a batch of four lanes (per lane: divide by 4, and by 40 for
+//! one evaluation).
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use quadleg_leg::batch::{Batch, Kernel};
 use quadleg_leg::{Leg, Plant, PlantConfig, Vec3, dynamics, kinematics};
 
 fn bench(c: &mut Criterion) {
@@ -20,6 +23,17 @@ fn bench(c: &mut Criterion) {
             plant.advance(black_box(&tau), 1e-3)
         })
     });
+    for kernel in [Kernel::Portable, Kernel::detect()] {
+        let start = plant;
+        let mut batch = Batch::new(&[start; 4], kernel);
+        let name = format!("batch_period_10_rk4_4_lanes_{kernel:?}").to_lowercase();
+        c.bench_function(&name, |b| {
+            b.iter(|| {
+                batch = Batch::new(&[start; 4], kernel);
+                batch.advance(black_box([Some(tau); 4]), [1e-3; 4])
+            })
+        });
+    }
 }
 
 criterion_group!(benches, bench);

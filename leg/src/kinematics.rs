@@ -5,29 +5,38 @@
 use std::f64::consts::{PI, TAU};
 
 use crate::error::Error;
+use crate::lanes::Real;
 use crate::math;
 use crate::{Leg, Mat3, Vec3};
 
-/// The sines and cosines every kinematic and dynamic term is built from.
+/// The sines and cosines every kinematic and dynamic term is built from, in
+/// `f64` or in lanes ([`Real`]).
 #[derive(Clone, Copy, Debug)]
-pub struct Trig {
-    pub s1: f64,
-    pub c1: f64,
-    pub s2: f64,
-    pub c2: f64,
-    pub s3: f64,
-    pub c3: f64,
-    pub s23: f64,
-    pub c23: f64,
+pub struct Trig<T = f64> {
+    pub s1: T,
+    pub c1: T,
+    pub s2: T,
+    pub c2: T,
+    pub s3: T,
+    pub c3: T,
+    pub s23: T,
+    pub c23: T,
 }
 
 impl Trig {
-    /// Three `sin_cos` calls; θ2+θ3 comes from the angle-sum identities.
     #[inline]
     pub fn new(q: &Vec3) -> Self {
-        let (s1, c1) = math::sin_cos(q.x);
-        let (s2, c2) = math::sin_cos(q.y);
-        let (s3, c3) = math::sin_cos(q.z);
+        Self::of([q.x, q.y, q.z])
+    }
+}
+
+impl<T: Real> Trig<T> {
+    /// Three `sin_cos` calls; θ2+θ3 comes from the angle-sum identities.
+    #[inline(always)]
+    pub fn of([q1, q2, q3]: [T; 3]) -> Self {
+        let (s1, c1) = math::sin_cos_of(q1);
+        let (s2, c2) = math::sin_cos_of(q2);
+        let (s3, c3) = math::sin_cos_of(q3);
         Self {
             s1,
             c1,
@@ -142,8 +151,8 @@ pub fn ik(leg: &Leg, p: &Vec3) -> Result<Vec3, Error> {
         });
     }
     let theta3 = math::acos(cos3.clamp(-1.0, 1.0));
-    let theta2 =
-        math::atan2(p.z, r) - math::atan2(l3 * math::sin(theta3), l2 + l3 * math::cos(theta3));
+    let (s3, c3) = math::sin_cos(theta3);
+    let theta2 = math::atan2(p.z, r) - math::atan2(l3 * s3, l2 + l3 * c3);
     Ok(Vec3::new(theta1, theta2, theta3))
 }
 

@@ -7,10 +7,12 @@
 //! Nothing allocates on the heap per step, and nothing here does I/O or has a
 //! feature: every product links the same science.
 
+pub mod batch;
 pub mod dynamics;
 pub mod error;
 pub mod integrate;
 pub mod kinematics;
+pub mod lanes;
 pub mod leg;
 pub mod math;
 pub mod urdf;

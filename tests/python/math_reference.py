@@ -8,6 +8,7 @@ bits.
 
 test_math_reference.py fails when the file is not what this writes."""
 
+import math
 import struct
 import sys
 from pathlib import Path
@@ -36,7 +37,15 @@ def inputs():
     """Dense over what the model reaches (angles within ±2π, IK's atan2 and acos
     arguments, the SMC's s/Φ), then edges and far beyond."""
     edge = [1e-300, 1e-20, 1e-8, 1e-3]  # no subnormals: their rounding is not 53 bits
-    yield "sin_cos", [(x,) for x in grid(-7.0, 7.0, 1401) + both_signs(edge + [0.5, 1.0, 3.14159, 100.0, 1e5, 1e10, 1e22, 1e300])]
+    # Next to multiples of π/2, where one step of reduction cancels most bits
+    # (the batched sin_cos then takes libm's), and around its limit of 2¹⁹.
+    near_pio2 = [
+        math.nextafter(k * math.pi / 2, toward)
+        for k in [1, 2, 3, 4, 5, 8, 100, 1000, 300000]
+        for toward in (0.0, math.inf)
+    ] + [k * math.pi / 2 for k in [1, 2, 3, 4, 5, 8, 100, 1000, 300000]]
+    limit = [math.nextafter(2.0**19, 0.0), 2.0**19]
+    yield "sin_cos", [(x,) for x in grid(-7.0, 7.0, 1401) + both_signs(edge + [0.5, 1.0, 3.14159, 100.0, 1e5, 1e10, 1e22, 1e300] + near_pio2 + limit)]
     plane = grid(-2.0, 2.0, 41)
     yield "atan2", [(y, x) for y in plane for x in plane] + [
         (y, x) for y in both_signs([1e-300, 1.0, 1e300]) for x in both_signs([1e-300, 1.0, 1e300])
