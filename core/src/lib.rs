@@ -3,6 +3,7 @@
 //! control tick, behind a [`port::PlantPort`]. No I/O: the study, the FMU and the
 //! real-time runner all build on it. The leg itself is `quadleg-plant`.
 
+pub mod batch;
 pub mod config;
 pub mod control;
 mod error;

@@ -8,7 +8,9 @@ use quadleg_leg::{Leg, Plant, State, Vec3};
 use serde::{Deserialize, Serialize};
 
 use crate::Error;
-use crate::config::Config;
+use std::cell::Cell;
+
+use crate::config::{Config, PathConfig};
 use crate::control::{AnyController, Command, Controller, ControllerKind};
 use crate::metrics::Metrics;
 use crate::path::Path;
@@ -76,7 +78,30 @@ pub struct ClosedLoop<P = Plant> {
 ///
 /// SMC needs IK(p_d(t)) at each tick; for TJ and ATJ an unreachable target is a
 /// broken scenario all the same. Failing here names the instant before anything runs.
+///
+/// The answer depends on the leg, the path and the period only, and a map's
+/// thousands of runs share them: each thread remembers the last inputs that
+/// passed, and a run with the same ones is not checked again.
 pub fn check_path_reachable(config: &Config) -> Result<(), Error> {
+    type Checked = (Leg, PathConfig, f64, u64);
+    thread_local! {
+        static PASSED: Cell<Option<Checked>> = const { Cell::new(None) };
+    }
+    let inputs = (
+        config.leg,
+        config.path,
+        config.control_period,
+        config.ticks(),
+    );
+    if PASSED.get() == Some(inputs) {
+        return Ok(());
+    }
+    check_every_tick(config)?;
+    PASSED.set(Some(inputs));
+    Ok(())
+}
+
+fn check_every_tick(config: &Config) -> Result<(), Error> {
     let path = Path::new(&config.path);
     for k in 0..=config.ticks() {
         let t = k as f64 * config.control_period;
@@ -187,6 +212,15 @@ impl<P: PlantPort> ClosedLoop<P> {
             }
         }
         Ok(done)
+    }
+
+    /// Observes the current instant if the port's state arrived from outside
+    /// since the last tick: after the last tick, before the summary, as the
+    /// embedded port observes t_f within its last tick.
+    pub fn settle(&mut self) {
+        if !self.observed {
+            self.observe(self.sample.k);
+        }
     }
 
     pub fn time(&self) -> f64 {

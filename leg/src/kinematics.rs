@@ -95,6 +95,15 @@ pub fn jacobian(leg: &Leg, q: &Vec3) -> Mat3 {
     arm_jacobian(leg.l1(), leg.l2(), leg.l3(), &Trig::new(q))
 }
 
+/// FK(q) and J(q) from one set of sines and cosines: what TJ and ATJ need
+/// each tick, the bits of [`fk`] and [`jacobian`].
+#[inline]
+pub fn fk_and_jacobian(leg: &Leg, q: &Vec3) -> (Vec3, Mat3) {
+    let t = Trig::new(q);
+    let (l1, l2, l3) = (leg.l1(), leg.l2(), leg.l3());
+    (arm_point(l1, l2, l3, &t), arm_jacobian(l1, l2, l3, &t))
+}
+
 /// J̇(q, q̇) q̇: the foot acceleration when q̈ = 0, so that p̈ = J q̈ + J̇ q̇.
 pub fn jdot_qdot(leg: &Leg, q: &Vec3, qd: &Vec3) -> Vec3 {
     let t = Trig::new(q);

@@ -2,7 +2,7 @@
 //! the claims, the report and the figures.
 
 pub use quadleg_core::{
-    AnyController, ClosedLoop, Command, Config, Controller, ControllerKind, Sample, config,
+    AnyController, ClosedLoop, Command, Config, Controller, ControllerKind, Sample, batch, config,
     control, metrics, path, port, sim,
 };
 

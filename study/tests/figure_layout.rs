@@ -81,7 +81,13 @@ directions = [[5.0, 1.0, -3.0]]
         "test",
     )
     .unwrap();
-    let map = quadleg_study::map::run(&scenario, false, |_| Ok(())).unwrap();
+    let map = quadleg_study::map::run(
+        &scenario,
+        false,
+        quadleg_study::map::Engine::default(),
+        |_| Ok(()),
+    )
+    .unwrap();
     let all = quadleg_study::map::report::figures(&map);
     assert_eq!(all.len(), 4);
     for f in &all {

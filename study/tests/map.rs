@@ -72,7 +72,7 @@ fn the_bisection_agrees_with_a_dense_scan() {
         deviation_mm = [15.0]
         directions = [[5.0, 1.0, -3.0]]
     "#);
-    let result = map::run(&m, false, |_| Ok(())).unwrap();
+    let result = map::run(&m, false, map::Engine::default(), |_| Ok(())).unwrap();
     let [b] = &result.boundaries[..] else {
         panic!("one line")
     };
@@ -122,7 +122,7 @@ fn a_diverging_or_unreachable_run_is_a_row_not_an_error() {
         control_period = [0.001, 0.01]
     "#);
     let dir = std::env::temp_dir().join(format!("quadleg-map-test-{}", std::process::id()));
-    let result = map::run_to(&m, &dir, false).unwrap();
+    let result = map::run_to(&m, &dir, false, map::Engine::default()).unwrap();
     let status: Vec<Status> = result.kept.iter().map(|k: &Kept| k.status).collect();
     assert_eq!(
         status,
@@ -317,7 +317,7 @@ fn a_table_made_elsewhere_gives_the_same_boundaries_and_report() {
     let m = map(text);
     let tmp = std::env::temp_dir().join(format!("quadleg-map-table-{}", std::process::id()));
     let (ran, read) = (tmp.join("ran"), tmp.join("read"));
-    map::run_to(&m, &ran, false).unwrap();
+    map::run_to(&m, &ran, false, map::Engine::default()).unwrap();
     map::report_table(&m, &ran.join("map.csv"), &read, false).unwrap();
     for file in ["boundary.csv", "report.md"] {
         assert_eq!(

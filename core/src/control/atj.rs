@@ -1,6 +1,6 @@
 //! Adaptive transpose Jacobian (paper eqs. 16–25, read per axis; docs/model.md §4).
 
-use quadleg_leg::kinematics::{fk, jacobian};
+use quadleg_leg::kinematics::fk_and_jacobian;
 use quadleg_leg::{Leg, Vec3};
 use serde::{Deserialize, Serialize};
 
@@ -63,8 +63,7 @@ impl Atj {
 
 impl Controller for Atj {
     fn step(&mut self, t: f64, q: &Vec3, qd: &Vec3) -> Result<Command, Error> {
-        let j = jacobian(&self.leg, q);
-        let p = fk(&self.leg, q);
+        let (p, j) = fk_and_jacobian(&self.leg, q);
         let (omega_n, zeta, period) = (self.cfg.omega_n, self.cfg.zeta, self.period);
         let reference = self
             .reference

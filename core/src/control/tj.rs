@@ -1,6 +1,6 @@
 //! Transpose Jacobian control (paper eq. 12): model-free, no gravity compensation.
 
-use quadleg_leg::kinematics::{fk, jacobian};
+use quadleg_leg::kinematics::fk_and_jacobian;
 use quadleg_leg::{Leg, Mat3, Vec3};
 use serde::{Deserialize, Serialize};
 
@@ -30,9 +30,9 @@ impl Tj {
 
 impl Controller for Tj {
     fn step(&mut self, t: f64, q: &Vec3, qd: &Vec3) -> Result<Command, Error> {
-        let j = jacobian(&self.leg, q);
+        let (p, j) = fk_and_jacobian(&self.leg, q);
         let reference = self.path.eval(t);
-        let e = reference.p - fk(&self.leg, q);
+        let e = reference.p - p;
         let ed = reference.v - j * qd;
         let (kp, kd) = (self.gains.kp, self.gains.kd);
         Ok(Command {

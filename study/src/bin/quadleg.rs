@@ -60,9 +60,33 @@ enum Command {
         /// report are made here.
         #[arg(long, conflicts_with = "plan")]
         table: Option<PathBuf>,
+        /// How the grid runs: `batched` (four runs in lock-step, in AVX2
+        /// registers where the CPU has them), `portable` (batched, lane by
+        /// lane) or `scalar` (one at a time). All three give the same bits
+        /// (docs/map.md, "Speed").
+        #[arg(long, value_enum, default_value_t = KernelArg::Batched)]
+        kernel: KernelArg,
     },
     /// Print the default scenario, with every model parameter, as TOML.
     Defaults,
+}
+
+/// `quadleg map --kernel`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum KernelArg {
+    Batched,
+    Portable,
+    Scalar,
+}
+
+impl KernelArg {
+    fn engine(self) -> map::Engine {
+        match self {
+            Self::Batched => map::Engine::default(),
+            Self::Portable => map::Engine::Batched(quadleg_study::batch::Kernel::Portable),
+            Self::Scalar => map::Engine::Scalar,
+        }
+    }
 }
 
 fn main() -> ExitCode {
@@ -133,6 +157,7 @@ fn run(cli: Cli) -> Result<(), quadleg_study::Error> {
             quiet,
             plan,
             table,
+            kernel,
         } => {
             let scenario = match scenario {
                 Some(path) => MapScenario::from_file(&path)?,
@@ -153,7 +178,7 @@ fn run(cli: Cli) -> Result<(), quadleg_study::Error> {
             let start = Instant::now();
             let map = match table {
                 Some(table) => map::report_table(&scenario, &table, &out, !quiet)?,
-                None => map::run_to(&scenario, &out, !quiet)?,
+                None => map::run_to(&scenario, &out, !quiet, kernel.engine())?,
             };
             if !quiet {
                 eprintln!(

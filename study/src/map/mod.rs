@@ -17,10 +17,11 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
 pub use boundary::{Boundary, Found, Kept};
-pub use row::{Outcome, Row, Status};
+pub use row::{Engine, Outcome, Row, Status};
 pub use scenario::{MapScenario, Point};
 
 use crate::Error;
+use crate::batch;
 use crate::output_dir::Output;
 
 /// Runs per batch: enough to keep both cores busy between writes.
@@ -86,11 +87,12 @@ pub fn rows(scenario: &MapScenario, range: std::ops::Range<u64>) -> Result<Vec<R
         .collect())
 }
 
-/// Runs every grid point, handing each batch of rows (in index order) to `write`,
-/// then finds every line's boundary.
+/// Runs every grid point with `engine`, handing each batch of rows (in index
+/// order) to `write`, then finds every line's boundary.
 pub fn run(
     scenario: &MapScenario,
     progress: bool,
+    engine: Engine,
     mut write: impl FnMut(&[Row]) -> Result<(), Error>,
 ) -> Result<Map, Error> {
     let base = scenario.base_config()?;
@@ -101,13 +103,20 @@ pub fn run(
     let mut start = 0;
     while start < len {
         let end = (start + BATCH as u64).min(len);
-        let batch: Vec<Row> = (start..end)
+        // Neighbours on the grid share their ticks and substeps: lanes of one batch.
+        let groups: Vec<u64> = (start..end).step_by(batch::LANES).collect();
+        let batch: Vec<Row> = groups
             .into_par_iter()
-            .map(|i| {
-                let point = scenario.point(i);
-                let row = row::run_point(scenario, &base, point);
-                runs.inc(1);
-                row
+            .flat_map_iter(|g| {
+                let points = (g..(g + batch::LANES as u64).min(end))
+                    .map(|i| {
+                        let point = scenario.point(i);
+                        (scenario.config_for(&base, &point), point)
+                    })
+                    .collect();
+                let rows = row::run_many(points, engine);
+                runs.inc(rows.len() as u64);
+                rows
             })
             .collect();
         write(&batch)?;
@@ -185,10 +194,15 @@ pub fn report_table(
 
 /// `quadleg map`: runs the map into `out` (replacing an earlier map there, and
 /// nothing else) and writes the table, the boundaries, the figures and the report.
-pub fn run_to(scenario: &MapScenario, out: &FsPath, progress: bool) -> Result<Map, Error> {
+pub fn run_to(
+    scenario: &MapScenario,
+    out: &FsPath,
+    progress: bool,
+    engine: Engine,
+) -> Result<Map, Error> {
     let output = Output::begin(out, "map", &ENTRIES)?;
     let mut table = table::TableWriter::create(output.dir(), scenario)?;
-    let map = run(scenario, progress, |rows| table.write(rows))?;
+    let map = run(scenario, progress, engine, |rows| table.write(rows))?;
     table.finish()?;
     report::write(&map, output.dir())?;
     output.commit()?;

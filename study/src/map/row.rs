@@ -5,7 +5,9 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use serde::Serialize;
 
 use super::scenario::{MapScenario, Point};
+use crate::batch::{self, Ended, Kernel};
 use crate::config::Config;
+use crate::control::ControllerKind;
 use crate::metrics::Summary;
 use crate::sim::ClosedLoop;
 
@@ -76,6 +78,59 @@ pub struct Row {
 /// Runs `point` on the scenario's model `base` with the point's values applied.
 pub fn run_point(scenario: &MapScenario, base: &Config, point: Point) -> Row {
     run(&scenario.config_for(base, &point), point)
+}
+
+/// How the map runs its grid.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Engine {
+    /// One run at a time: the FMU's form of the model.
+    Scalar,
+    /// Four runs in lock-step (`quadleg_core::batch`), with this kernel.
+    Batched(Kernel),
+}
+
+impl Default for Engine {
+    /// Batched, in AVX2 registers where the CPU has them.
+    fn default() -> Self {
+        Self::Batched(Kernel::detect())
+    }
+}
+
+/// Runs `points` (each with its config) with `engine`, rows in their order.
+/// Batched runs are each the bits, status and message of [`run`]'s. Should the
+/// model panic inside a batch, that batch's points run again one by one, so
+/// that only the point that panics says so.
+pub fn run_many(points: Vec<(Config, Point)>, engine: Engine) -> Vec<Row> {
+    let Engine::Batched(kernel) = engine else {
+        return points.into_iter().map(|(c, p)| run(&c, p)).collect();
+    };
+    let runs: Vec<(&Config, ControllerKind)> =
+        points.iter().map(|(c, p)| (c, p.controller)).collect();
+    let ended = catch_unwind(AssertUnwindSafe(|| {
+        batch::run_all(&runs, kernel, |_, _| ())
+    }));
+    let Ok(ended) = ended else {
+        return points.into_iter().map(|(c, p)| run(&c, p)).collect();
+    };
+    points
+        .into_iter()
+        .zip(ended)
+        .map(|((_, point), ended)| {
+            let (status, outcome, message) = match ended {
+                Ended::Failed(e) => (Status::Failed, Outcome::NAN, e.to_string()),
+                Ended::Diverged(e) => (Status::Diverged, Outcome::NAN, e.to_string()),
+                Ended::Finished(l) => {
+                    (Status::Ok, Outcome::of(&l.metrics.summary()), String::new())
+                }
+            };
+            Row {
+                point,
+                status,
+                outcome,
+                message,
+            }
+        })
+        .collect()
 }
 
 /// Runs one point over the path's duration, as the study runs a case, keeping

@@ -1,0 +1,154 @@
+//! Closed loops in lock-step, four at a time: each run's controller ticks on
+//! its own, and their plants advance together in one [`Batch`].
+//!
+//! Every run goes through [`ClosedLoop::tick`], the one control tick, with a
+//! [`Measured`] port whose state the batch sets; the batch's lanes are the
+//! scalar plant's bits, so each run here is the bits of [`ClosedLoop::new`]'s
+//! embedded run, its status and its message (`study/tests/batch.rs`). Only
+//! the map and the study batch: an FMU runs one loop, scalar.
+
+use quadleg_leg::Plant;
+use quadleg_leg::batch::Batch;
+
+pub use quadleg_leg::batch::{Kernel, LANES};
+
+use crate::Error;
+use crate::config::Config;
+use crate::control::ControllerKind;
+use crate::port::Measured;
+use crate::sim::{ClosedLoop, Sample, initial_joints};
+
+/// How one run ended.
+#[derive(Debug)]
+pub enum Ended {
+    /// It could not start: what [`ClosedLoop::new`] would have said.
+    Failed(Error),
+    /// A tick failed after it started.
+    Diverged(Error),
+    /// Every tick ran: the loop, with its metrics and its last sample.
+    Finished(Box<ClosedLoop<Measured>>),
+}
+
+/// Runs each `(config, controller)` over its path's duration, lanes of four
+/// where runs share their ticks and substeps (neighbours in `runs` should, to
+/// fill the lanes). `on_tick(i, sample)` sees every completed sample of run i.
+pub fn run_all(
+    runs: &[(&Config, ControllerKind)],
+    kernel: Kernel,
+    mut on_tick: impl FnMut(usize, &Sample),
+) -> Vec<Ended> {
+    let key = |c: &Config| (c.ticks(), c.plant.substeps);
+    let mut ended: Vec<Option<Ended>> = runs.iter().map(|_| None).collect();
+    let mut loops = Vec::with_capacity(LANES);
+    let mut plants = Vec::with_capacity(LANES);
+    let mut lanes: Vec<usize> = Vec::with_capacity(LANES);
+    for (i, &(config, kind)) in runs.iter().enumerate() {
+        match start(config, kind) {
+            Ok((l, p)) => {
+                if lanes
+                    .first()
+                    .is_some_and(|&j| key(runs[j].0) != key(config))
+                {
+                    let ticks = runs[lanes[0]].0.ticks();
+                    step_all(
+                        &mut loops,
+                        &plants,
+                        &lanes,
+                        ticks,
+                        kernel,
+                        &mut ended,
+                        &mut on_tick,
+                    );
+                    (loops.clear(), plants.clear(), lanes.clear());
+                }
+                (loops.push(Some(l)), plants.push(p), lanes.push(i));
+            }
+            Err(e) => ended[i] = Some(Ended::Failed(e)),
+        }
+        if lanes.len() == LANES || (i + 1 == runs.len() && !lanes.is_empty()) {
+            let ticks = runs[lanes[0]].0.ticks();
+            step_all(
+                &mut loops,
+                &plants,
+                &lanes,
+                ticks,
+                kernel,
+                &mut ended,
+                &mut on_tick,
+            );
+            (loops.clear(), plants.clear(), lanes.clear());
+        }
+    }
+    ended
+        .into_iter()
+        .map(|e| e.expect("every run ends"))
+        .collect()
+}
+
+/// The run's loop and its plant, or why it cannot start: the embedded
+/// [`ClosedLoop::new`]'s checks, in its order.
+fn start(config: &Config, kind: ControllerKind) -> Result<(ClosedLoop<Measured>, Plant), Error> {
+    let mut plant = None;
+    let l = ClosedLoop::with_port(config, kind, |config| {
+        let p = Plant::new(&config.leg, &config.plant, initial_joints(config)?)?;
+        plant = Some(p);
+        Ok(Measured { state: p.state })
+    })?;
+    Ok((l, plant.expect("the port was built")))
+}
+
+/// Ticks the loops of `lanes` (runs sharing ticks and substeps) to the end.
+fn step_all(
+    loops: &mut [Option<ClosedLoop<Measured>>],
+    plants: &[Plant],
+    lanes: &[usize],
+    ticks: u64,
+    kernel: Kernel,
+    ended: &mut [Option<Ended>],
+    on_tick: &mut impl FnMut(usize, &Sample),
+) {
+    let mut batch = Batch::new(plants, kernel);
+    let mut period = [1.0; LANES];
+    for (lane, l) in loops.iter().enumerate() {
+        period[lane] = l.as_ref().map_or(1.0, |l| l.period);
+    }
+    for _ in 0..ticks {
+        let mut tau = [None; LANES];
+        for (lane, slot) in loops.iter_mut().enumerate() {
+            let Some(l) = slot else { continue };
+            match l.tick() {
+                Ok(sample) => {
+                    on_tick(lanes[lane], &sample);
+                    tau[lane] = Some(l.applied);
+                }
+                Err(e) => {
+                    ended[lanes[lane]] = Some(Ended::Diverged(e));
+                    *slot = None;
+                }
+            }
+        }
+        if tau.iter().all(Option::is_none) {
+            break;
+        }
+        for (lane, result) in batch.advance(tau, period).into_iter().enumerate() {
+            match result {
+                Some(Ok(state)) => {
+                    if let Some(l) = &mut loops[lane] {
+                        l.port.state = state;
+                    }
+                }
+                Some(Err(e)) => {
+                    ended[lanes[lane]] = Some(Ended::Diverged(e.into()));
+                    loops[lane] = None;
+                }
+                None => {}
+            }
+        }
+    }
+    for (lane, slot) in loops.iter_mut().enumerate() {
+        if let Some(mut l) = slot.take() {
+            l.settle();
+            ended[lanes[lane]] = Some(Ended::Finished(Box::new(l)));
+        }
+    }
+}
