@@ -37,52 +37,62 @@ pub fn run_all(
     kernel: Kernel,
     mut on_tick: impl FnMut(usize, &Sample),
 ) -> Vec<Ended> {
-    let key = |c: &Config| (c.ticks(), c.plant.substeps);
+    let key = |i: usize| (runs[i].0.ticks(), runs[i].0.plant.substeps);
     let mut ended: Vec<Option<Ended>> = runs.iter().map(|_| None).collect();
-    let mut loops = Vec::with_capacity(LANES);
-    let mut plants = Vec::with_capacity(LANES);
-    let mut lanes: Vec<usize> = Vec::with_capacity(LANES);
+    let mut group = Group::default();
     for (i, &(config, kind)) in runs.iter().enumerate() {
         match start(config, kind) {
             Ok((l, p)) => {
-                if lanes
-                    .first()
-                    .is_some_and(|&j| key(runs[j].0) != key(config))
-                {
-                    let ticks = runs[lanes[0]].0.ticks();
-                    step_all(
-                        &mut loops,
-                        &plants,
-                        &lanes,
-                        ticks,
-                        kernel,
-                        &mut ended,
-                        &mut on_tick,
-                    );
-                    (loops.clear(), plants.clear(), lanes.clear());
+                if group.lanes.first().is_some_and(|&j| key(j) != key(i)) {
+                    group.finish(kernel, key(group.lanes[0]).0, &mut ended, &mut on_tick);
                 }
-                (loops.push(Some(l)), plants.push(p), lanes.push(i));
+                group.loops.push(Some(l));
+                group.plants.push(p);
+                group.lanes.push(i);
             }
             Err(e) => ended[i] = Some(Ended::Failed(e)),
         }
-        if lanes.len() == LANES || (i + 1 == runs.len() && !lanes.is_empty()) {
-            let ticks = runs[lanes[0]].0.ticks();
-            step_all(
-                &mut loops,
-                &plants,
-                &lanes,
-                ticks,
-                kernel,
-                &mut ended,
-                &mut on_tick,
-            );
-            (loops.clear(), plants.clear(), lanes.clear());
+        if group.lanes.len() == LANES || (i + 1 == runs.len() && !group.lanes.is_empty()) {
+            group.finish(kernel, key(group.lanes[0]).0, &mut ended, &mut on_tick);
         }
     }
     ended
         .into_iter()
         .map(|e| e.expect("every run ends"))
         .collect()
+}
+
+/// Started runs that share their ticks and substeps, waiting to fill a batch.
+#[derive(Default)]
+struct Group {
+    loops: Vec<Option<ClosedLoop<Measured>>>,
+    plants: Vec<Plant>,
+    /// Each lane's index in the runs.
+    lanes: Vec<usize>,
+}
+
+impl Group {
+    /// Runs the group's `ticks` and empties it.
+    fn finish(
+        &mut self,
+        kernel: Kernel,
+        ticks: u64,
+        ended: &mut [Option<Ended>],
+        on_tick: &mut impl FnMut(usize, &Sample),
+    ) {
+        step_all(
+            &mut self.loops,
+            &self.plants,
+            &self.lanes,
+            ticks,
+            kernel,
+            ended,
+            on_tick,
+        );
+        self.loops.clear();
+        self.plants.clear();
+        self.lanes.clear();
+    }
 }
 
 /// The run's loop and its plant, or why it cannot start: the embedded

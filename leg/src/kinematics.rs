@@ -106,7 +106,12 @@ pub fn fk_and_jacobian(leg: &Leg, q: &Vec3) -> (Vec3, Mat3) {
 
 /// J̇(q, q̇) q̇: the foot acceleration when q̈ = 0, so that p̈ = J q̈ + J̇ q̇.
 pub fn jdot_qdot(leg: &Leg, q: &Vec3, qd: &Vec3) -> Vec3 {
-    let t = Trig::new(q);
+    jdot_qdot_at(leg, &Trig::new(q), qd)
+}
+
+/// [`jdot_qdot`] from the sines and cosines of q, which J takes too.
+#[inline]
+pub fn jdot_qdot_at(leg: &Leg, t: &Trig, qd: &Vec3) -> Vec3 {
     let (l1, l2, l3) = (leg.l1(), leg.l2(), leg.l3());
     let (w1, w2, w23) = (qd.x, qd.y, qd.y + qd.z);
     let reach = l2 * t.c2 + l3 * t.c23;

@@ -50,6 +50,9 @@ pub enum Error {
     /// A map table given with `--table` is not this scenario's, or is unreadable.
     #[error("{}: {message}", path.display())]
     Table { path: PathBuf, message: String },
+    /// A study's summary given with `quadleg map --study` is unreadable.
+    #[error("{} is not a study's summary.json: {message}", path.display())]
+    Summary { path: PathBuf, message: String },
     /// A summary or a plan could not be encoded as JSON.
     #[error("cannot encode JSON: {0}")]
     Json(#[from] serde_json::Error),

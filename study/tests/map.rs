@@ -122,7 +122,7 @@ fn a_diverging_or_unreachable_run_is_a_row_not_an_error() {
         control_period = [0.001, 0.01]
     "#);
     let dir = std::env::temp_dir().join(format!("quadleg-map-test-{}", std::process::id()));
-    let result = map::run_to(&m, &dir, false, map::Engine::default()).unwrap();
+    let result = map::run_to(&m, &dir, false, map::Engine::default(), None).unwrap();
     let status: Vec<Status> = result.kept.iter().map(|k: &Kept| k.status).collect();
     assert_eq!(
         status,
@@ -317,8 +317,16 @@ fn a_table_made_elsewhere_gives_the_same_boundaries_and_report() {
     let m = map(text);
     let tmp = std::env::temp_dir().join(format!("quadleg-map-table-{}", std::process::id()));
     let (ran, read) = (tmp.join("ran"), tmp.join("read"));
-    map::run_to(&m, &ran, false, map::Engine::default()).unwrap();
-    map::report_table(&m, &ran.join("map.csv"), &read, false).unwrap();
+    map::run_to(&m, &ran, false, map::Engine::default(), None).unwrap();
+    map::report_table(
+        &m,
+        &ran.join("map.csv"),
+        &read,
+        false,
+        map::Engine::default(),
+        None,
+    )
+    .unwrap();
     for file in ["boundary.csv", "report.md"] {
         assert_eq!(
             std::fs::read_to_string(ran.join(file)).unwrap(),
@@ -328,12 +336,85 @@ fn a_table_made_elsewhere_gives_the_same_boundaries_and_report() {
     }
     // Another scenario's table is refused, naming the first column that differs.
     let other = map(&text.replace("25.0", "26.0"));
-    let e = map::report_table(&other, &ran.join("map.csv"), &read, false)
-        .err()
-        .expect("refused")
-        .to_string();
+    let e = map::report_table(
+        &other,
+        &ran.join("map.csv"),
+        &read,
+        false,
+        map::Engine::default(),
+        None,
+    )
+    .err()
+    .expect("refused")
+    .to_string();
     assert!(e.contains("`deviation_mm`"), "{e}");
     let fewer = map(&text.replace("count = 4", "count = 3"));
-    assert!(map::report_table(&fewer, &ran.join("map.csv"), &read, false).is_err());
+    assert!(
+        map::report_table(
+            &fewer,
+            &ran.join("map.csv"),
+            &read,
+            false,
+            map::Engine::default(),
+            None
+        )
+        .is_err()
+    );
     std::fs::remove_dir_all(&tmp).unwrap();
+}
+
+#[test]
+fn the_report_takes_claims_4_and_5_from_a_studys_summary_or_leaves_them_out() {
+    use quadleg_study::map::StudyClaims;
+    use quadleg_study::study::{output, run_study};
+    let dir = std::env::temp_dir().join(format!("quadleg-study-claims-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    assert_eq!(
+        StudyClaims::read(&dir).unwrap(),
+        None,
+        "no summary.json: nothing"
+    );
+    std::fs::write(dir.join("summary.json"), "{\"claims\": 3}").unwrap();
+    let e = StudyClaims::read(&dir).unwrap_err().to_string();
+    assert!(
+        e.contains("summary.json") && e.contains("no claim 4"),
+        "{e}"
+    );
+    let study = run_study(&Scenario::paper(), false).unwrap();
+    let out = dir.join("study");
+    output::write(&study, &out).unwrap();
+    let read = StudyClaims::read(&out)
+        .unwrap()
+        .expect("the study's summary");
+    assert_eq!(
+        read.claim4,
+        (study.claims[3].text.to_owned(), study.claims[3].holds)
+    );
+    assert_eq!(
+        read.claim5,
+        (study.claims[4].text.to_owned(), study.claims[4].holds)
+    );
+    assert_eq!(read.mass_sweep, study.scenario.mass_sweep);
+    let m = map(r#"
+        controllers = ["SMC", "TJ", "ATJ"]
+        mass_uncertainty = [0.0, 0.3]
+        deviation_mm = [10.0]
+        directions = [[5.0, 1.0, -3.0]]
+    "#);
+    let with = dir.join("with");
+    map::run_to(&m, &with, false, map::Engine::default(), Some(&read)).unwrap();
+    let report = std::fs::read_to_string(with.join("report.md")).unwrap();
+    assert!(
+        report.contains(&format!("the study in `{}` says it", read.source)),
+        "{report}"
+    );
+    let without = dir.join("without");
+    map::run_to(&m, &without, false, map::Engine::default(), None).unwrap();
+    let report = std::fs::read_to_string(without.join("report.md")).unwrap();
+    assert!(
+        report.contains("No study's verdicts are set beside these"),
+        "{report}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -1,7 +1,7 @@
 //! Sliding mode control in joint space (paper eqs. 3–11; docs/model.md §4).
 
 use quadleg_leg::dynamics::inverse_dynamics;
-use quadleg_leg::kinematics::{ik_near, jacobian, jdot_qdot};
+use quadleg_leg::kinematics::{Trig, arm_jacobian, ik_near, jdot_qdot_at};
 use quadleg_leg::{Leg, Vec3};
 use serde::{Deserialize, Serialize};
 
@@ -42,7 +42,8 @@ impl Smc {
     pub fn joint_reference(&self, t: f64, near: &Vec3) -> Result<JointReference, Error> {
         let r = self.path.eval(t);
         let q = ik_near(&self.leg, &r.p, near)?;
-        let j_inv = jacobian(&self.leg, &q)
+        let trig = Trig::new(&q);
+        let j_inv = arm_jacobian(self.leg.l1(), self.leg.l2(), self.leg.l3(), &trig)
             .try_inverse()
             .ok_or_else(|| Error::Control {
                 controller: "SMC",
@@ -50,7 +51,7 @@ impl Smc {
                 reason: format!("the Jacobian is singular at q_d = {:?}", q.as_slice()),
             })?;
         let qd = j_inv * r.v;
-        let qdd = j_inv * (r.a - jdot_qdot(&self.leg, &q, &qd));
+        let qdd = j_inv * (r.a - jdot_qdot_at(&self.leg, &trig, &qd));
         Ok(JointReference { q, qd, qdd })
     }
 

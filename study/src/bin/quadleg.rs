@@ -66,6 +66,11 @@ enum Command {
         /// (docs/map.md, "Speed").
         #[arg(long, value_enum, default_value_t = KernelArg::Batched)]
         kernel: KernelArg,
+        /// A `quadleg study` output directory: the report sets its verdicts on
+        /// claims 4 and 5 beside the map's. Without its summary.json there,
+        /// the report leaves them out; the study is not run again.
+        #[arg(long, default_value = "results")]
+        study: PathBuf,
     },
     /// Print the default scenario, with every model parameter, as TOML.
     Defaults,
@@ -158,6 +163,7 @@ fn run(cli: Cli) -> Result<(), quadleg_study::Error> {
             plan,
             table,
             kernel,
+            study,
         } => {
             let scenario = match scenario {
                 Some(path) => MapScenario::from_file(&path)?,
@@ -176,9 +182,11 @@ fn run(cli: Cli) -> Result<(), quadleg_study::Error> {
                 return Ok(());
             }
             let start = Instant::now();
+            let study = map::StudyClaims::read(&study)?;
+            let (study, engine) = (study.as_ref(), kernel.engine());
             let map = match table {
-                Some(table) => map::report_table(&scenario, &table, &out, !quiet)?,
-                None => map::run_to(&scenario, &out, !quiet, kernel.engine())?,
+                Some(table) => map::report_table(&scenario, &table, &out, !quiet, engine, study)?,
+                None => map::run_to(&scenario, &out, !quiet, engine, study)?,
             };
             if !quiet {
                 eprintln!(

@@ -17,6 +17,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
 pub use boundary::{Boundary, Found, Kept};
+pub use report::StudyClaims;
 pub use row::{Engine, Outcome, Row, Status};
 pub use scenario::{MapScenario, Point};
 
@@ -124,36 +125,54 @@ pub fn run(
         start = end;
     }
     runs.finish_and_clear();
-    bound(scenario, kept, progress)
+    bound(scenario, kept, progress, engine)
 }
 
 /// The map of a grid whose runs are already done, `kept` in index order: the
-/// nominal runs and every line's boundary.
-pub fn bound(scenario: &MapScenario, kept: Vec<Kept>, progress: bool) -> Result<Map, Error> {
+/// nominal runs and every line's boundary, whose bisection runs with `engine`.
+pub fn bound(
+    scenario: &MapScenario,
+    kept: Vec<Kept>,
+    progress: bool,
+    engine: Engine,
+) -> Result<Map, Error> {
     let base = scenario.base_config()?;
     let line = scenario.line_len();
     // One nominal run per controller and plane: a plane's lines are contiguous.
     let per_plane = line * scenario.deviation_mm.values().len();
-    let references: Vec<Kept> = (0..kept.len() / per_plane)
-        .into_par_iter()
-        .map(|p| {
-            let point = scenario.reference(&scenario.point((p * per_plane) as u64));
-            Kept::of(&row::run_point(scenario, &base, point))
-        })
+    let nominal: Vec<Point> = (0..kept.len() / per_plane)
+        .map(|p| scenario.reference(&scenario.point((p * per_plane) as u64)))
         .collect();
-    let lines = bar(progress, kept.len() / line, "boundaries");
-    lines.set_message("mass lines");
-    let boundaries = kept
-        .par_chunks(line)
+    let run_all = |points: Vec<Point>| -> Vec<Row> {
+        let chunks: Vec<Vec<Point>> = points.chunks(batch::LANES).map(<[Point]>::to_vec).collect();
+        chunks
+            .into_par_iter()
+            .flat_map_iter(|chunk| {
+                let points = chunk
+                    .into_iter()
+                    .map(|p| (scenario.config_for(&base, &p), p))
+                    .collect();
+                row::run_many(points, engine)
+            })
+            .collect()
+    };
+    let references: Vec<Kept> = run_all(nominal).iter().map(Kept::of).collect();
+    let lines = bar(progress, 0, "boundaries");
+    lines.set_message("bisection runs");
+    let searches = kept
+        .chunks(line)
         .enumerate()
         .map(|(l, kept)| {
             let first = scenario.point((l * line) as u64);
-            let reference = &references[l * line / per_plane];
-            let b = boundary::find(scenario, &base, &first, kept, reference);
-            lines.inc(1);
-            b
+            boundary::Search::start(scenario, &first, kept, &references[l * line / per_plane])
         })
         .collect();
+    let boundaries = boundary::find_all(scenario, searches, |points| {
+        lines.inc_length(points.len() as u64);
+        let rows = run_all(points);
+        lines.inc(rows.len() as u64);
+        rows
+    });
     lines.finish_and_clear();
     Ok(Map {
         scenario: scenario.clone(),
@@ -172,6 +191,8 @@ pub fn report_table(
     table: &FsPath,
     out: &FsPath,
     progress: bool,
+    engine: Engine,
+    study: Option<&StudyClaims>,
 ) -> Result<Map, Error> {
     let output = Output::begin(out, "map", &ENTRIES)?;
     let kept = table::read_kept(scenario, table)?;
@@ -186,25 +207,27 @@ pub fn report_table(
     if parquet.is_file() {
         copy(&parquet, "map.parquet")?;
     }
-    let map = bound(scenario, kept, progress)?;
-    report::write(&map, dir)?;
+    let map = bound(scenario, kept, progress, engine)?;
+    report::write(&map, dir, study)?;
     output.commit()?;
     Ok(map)
 }
 
 /// `quadleg map`: runs the map into `out` (replacing an earlier map there, and
-/// nothing else) and writes the table, the boundaries, the figures and the report.
+/// nothing else) and writes the table, the boundaries, the figures and the
+/// report, which sets `study`'s verdicts on claims 4 and 5 beside the map's.
 pub fn run_to(
     scenario: &MapScenario,
     out: &FsPath,
     progress: bool,
     engine: Engine,
+    study: Option<&StudyClaims>,
 ) -> Result<Map, Error> {
     let output = Output::begin(out, "map", &ENTRIES)?;
     let mut table = table::TableWriter::create(output.dir(), scenario)?;
     let map = run(scenario, progress, engine, |rows| table.write(rows))?;
     table.finish()?;
-    report::write(&map, output.dir())?;
+    report::write(&map, output.dir(), study)?;
     output.commit()?;
     Ok(map)
 }

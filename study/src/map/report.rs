@@ -9,7 +9,6 @@ use super::{Map, Status};
 use crate::Error;
 use crate::control::ControllerKind::{self, ATJ, SMC, TJ};
 use crate::study::figures::{ColorScale, Figure, Panel, Plot};
-use crate::study::{Scenario, run_study};
 
 /// Heatmap figures drawn at most; a bigger grid has its planes in the table.
 const MAX_PLANES: usize = 8;
@@ -249,6 +248,60 @@ fn claim4_holds(map: &Map, plane: &Plane, m: usize) -> Option<bool> {
     Some(spread(TJ)? < smc && spread(ATJ)? < smc)
 }
 
+/// A study's own verdicts on claims 4 and 5, which the report sets beside the
+/// map's: read from the `summary.json` a `quadleg study` wrote, not run again.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StudyClaims {
+    /// Where they were read, as the report names it.
+    pub source: String,
+    /// (text, verdict) of claim 4 and of claim 5.
+    pub claim4: (String, Option<bool>),
+    pub claim5: (String, Option<bool>),
+    /// The study's mass sweep, which claim 5 is judged over.
+    pub mass_sweep: Vec<f64>,
+}
+
+impl StudyClaims {
+    /// `dir`/summary.json's claims; None when there is no such file.
+    pub fn read(dir: &FsPath) -> Result<Option<Self>, Error> {
+        let path = dir.join("summary.json");
+        let text = match std::fs::read_to_string(&path) {
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+            r => r.map_err(Error::io("read", &path))?,
+        };
+        let bad = |what: &str| Error::Summary {
+            path: path.clone(),
+            message: what.to_owned(),
+        };
+        let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| bad(&e.to_string()))?;
+        let claim = |id: u64| -> Result<(String, Option<bool>), Error> {
+            let c = v["claims"]
+                .as_array()
+                .and_then(|cs| cs.iter().find(|c| c["id"].as_u64() == Some(id)))
+                .ok_or_else(|| bad(&format!("no claim {id}")))?;
+            let text = c["text"]
+                .as_str()
+                .ok_or_else(|| bad("a claim without its text"))?;
+            Ok((text.to_owned(), c["holds"].as_bool()))
+        };
+        let (claim4, claim5) = (claim(4)?, claim(5)?);
+        let mass_sweep = v["scenario"]["mass_sweep"]
+            .as_array()
+            .and_then(|a| {
+                a.iter()
+                    .map(serde_json::Value::as_f64)
+                    .collect::<Option<Vec<f64>>>()
+            })
+            .ok_or_else(|| bad("no scenario.mass_sweep"))?;
+        Ok(Some(Self {
+            source: path.display().to_string(),
+            claim4,
+            claim5,
+            mass_sweep,
+        }))
+    }
+}
+
 fn verdict(h: Option<bool>) -> &'static str {
     match h {
         Some(true) => "holds",
@@ -257,9 +310,8 @@ fn verdict(h: Option<bool>) -> &'static str {
     }
 }
 
-fn report(map: &Map, planes: &[Plane]) -> Result<String, Error> {
+fn report(map: &Map, planes: &[Plane], study: Option<&StudyClaims>) -> Result<String, Error> {
     let s = &map.scenario;
-    let paper = run_study(&Scenario::paper(), false)?;
     let mut r = String::new();
     let _ = writeln!(
         r,
@@ -379,26 +431,12 @@ fn report(map: &Map, planes: &[Plane]) -> Result<String, Error> {
             .filter(|(_, h)| **h == Some(true))
             .map(|(u, _)| pct(*u))
             .collect();
-        let _ = writeln!(
-            r,
-            "- **Claim 5** ({}): the paper's sweep says it **{}** (mass {} at the nominal deviation). \
-             Over the map it holds on **{y5} of {n5}** deviations judged: SMC's boundary within {}–{} and TJ's and ATJ's beyond {}.\n\
-             - **Claim 4** ({}): the paper's sweep says it **{}** (Δ0…Δ5 at u = 0). \
-             Over the map, with the spread taken over every deviation of this plane at each mass, it holds at **{y4} of {n4}** masses judged{}.\n",
-            paper.claims[4].text,
-            verdict(paper.claims[4].holds),
-            paper
-                .scenario
-                .mass_sweep
-                .iter()
-                .map(|u| pct(*u))
-                .collect::<Vec<_>>()
-                .join(", "),
+        let over_map = format!(
+            "Over the map, claim 5 holds on **{y5} of {n5}** deviations judged: SMC's boundary within {}–{} and TJ's and ATJ's beyond {}. \
+             Claim 4, with the spread taken over every deviation of this plane at each mass, holds at **{y4} of {n4}** masses judged{}.",
             pct(SMC_FROM),
             pct(SMC_TO),
             pct(SMC_TO),
-            paper.claims[3].text,
-            verdict(paper.claims[3].holds),
             if held_at.is_empty() {
                 String::new()
             } else if held_at.len() <= 12 {
@@ -407,6 +445,28 @@ fn report(map: &Map, planes: &[Plane]) -> Result<String, Error> {
                 format!(" (from {} to {})", held_at[0], held_at[held_at.len() - 1])
             }
         );
+        let _ = match study {
+            Some(st) => writeln!(
+                r,
+                "- **Claim 5** ({}): the study in `{}` says it **{}** (mass {} at the nominal deviation).\n\
+                 - **Claim 4** ({}): that study says it **{}** (its deviations at u = 0).\n\n{over_map}\n",
+                st.claim5.0,
+                st.source,
+                verdict(st.claim5.1),
+                st.mass_sweep
+                    .iter()
+                    .map(|u| pct(*u))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                st.claim4.0,
+                verdict(st.claim4.1),
+            ),
+            None => writeln!(
+                r,
+                "{over_map} No study's verdicts are set beside these: `quadleg map --study DIR` reads \
+                 the `summary.json` that `quadleg study --out DIR` writes.\n"
+            ),
+        };
     }
     let _ = writeln!(
         r,
@@ -431,7 +491,7 @@ fn figures_of(map: &Map, planes: &[Plane]) -> Vec<Figure> {
 }
 
 /// Writes `boundary.csv`, the heatmaps and `report.md` into `out`.
-pub fn write(map: &Map, out: &FsPath) -> Result<(), Error> {
+pub fn write(map: &Map, out: &FsPath, study: Option<&StudyClaims>) -> Result<(), Error> {
     let path = out.join("boundary.csv");
     std::fs::write(&path, boundaries_csv(map)).map_err(Error::io("write", &path))?;
     let planes = planes(map);
@@ -445,6 +505,6 @@ pub fn write(map: &Map, out: &FsPath) -> Result<(), Error> {
         })?;
     }
     let path = out.join("report.md");
-    std::fs::write(&path, report(map, &planes)?).map_err(Error::io("write", &path))?;
+    std::fs::write(&path, report(map, &planes, study)?).map_err(Error::io("write", &path))?;
     Ok(())
 }
