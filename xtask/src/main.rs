@@ -8,6 +8,7 @@ use std::process::{Command, ExitCode};
 
 use quadleg_fmi::Platform;
 
+mod anchor;
 mod cross;
 mod dds_router;
 mod dist;
@@ -390,6 +391,14 @@ fn bench() -> Result {
         .arg("tests/python/bench_map.py")
         .arg(root().join("target/release/quadleg"))
         .arg(&fmu)
+        .current_dir(root()))?;
+    let (anchor, anchor_fmu) = anchor::build()?;
+    run(Command::new(&python)
+        .arg("tests/python/bench_kernel.py")
+        .arg(root().join("target/release/quadleg"))
+        .arg(&fmu)
+        .arg(anchor)
+        .arg(anchor_fmu)
         .current_dir(root()))?;
     // The real-time benchmark plots its histograms; only it needs matplotlib.
     run(pip_install(&python).arg("matplotlib==3.11.2"))?;
