@@ -7,6 +7,8 @@ use super::claims::{self, Claim};
 use super::results::{Run, RunRecord, StudyResults};
 use super::scenario::{Case, Scenario};
 use crate::Error;
+use crate::batch::{self, Ended, Kernel};
+use crate::config::Config;
 use crate::control::ControllerKind;
 use crate::sim::{ClosedLoop, Sample};
 
@@ -69,6 +71,56 @@ pub fn run_case(
     })
 }
 
+/// The runs of `jobs` (scenario, case, controller, whether to keep the series)
+/// in lanes through `quadleg_core::batch`: each is [`run_case`]'s, bit for bit.
+fn run_batch(
+    jobs: &[(&Scenario, Case, ControllerKind, bool)],
+) -> Vec<Result<Run, quadleg_core::Error>> {
+    let configs: Vec<Config> = jobs
+        .iter()
+        .map(|(s, case, ..)| s.config_for(case))
+        .collect();
+    let runs: Vec<(&Config, ControllerKind)> = configs
+        .iter()
+        .zip(jobs)
+        .map(|(c, job)| (c, job.2))
+        .collect();
+    let mut samples: Vec<Vec<Sample>> = configs
+        .iter()
+        .zip(jobs)
+        .map(|(c, job)| Vec::with_capacity(if job.3 { c.ticks() as usize + 1 } else { 0 }))
+        .collect();
+    let ended = batch::run_all(&runs, Kernel::detect(), |i, sample| {
+        if jobs[i].3 {
+            samples[i].push(*sample);
+        }
+    });
+    ended
+        .into_iter()
+        .zip(samples)
+        .zip(jobs)
+        .map(
+            |((ended, mut samples), &(_, case, kind, record))| match ended {
+                Ended::Finished(l) => {
+                    if record {
+                        samples.push(l.sample);
+                    }
+                    Ok(Run {
+                        record: RunRecord::new(
+                            kind,
+                            case.deviation_mm,
+                            case.mass_uncertainty,
+                            &l.metrics.summary(),
+                        ),
+                        samples,
+                    })
+                }
+                Ended::Failed(e) | Ended::Diverged(e) => Err(e),
+            },
+        )
+        .collect()
+}
+
 /// Runs every (case, controller) pair of `scenario`; `progress` draws a bar on stderr.
 pub fn run_study(scenario: &Scenario, progress: bool) -> Result<Study, Error> {
     run_study_with(scenario, progress, |_| Ok(()))
@@ -109,22 +161,29 @@ pub fn run_study_with(
         ProgressBar::hidden()
     };
     bar.set_prefix("study");
+    // Four jobs at a time in lock-step (neighbours share their ticks), each
+    // the bits of `run_case`'s run (study/tests/batch.rs).
     let mut all: Vec<Run> = jobs
-        .par_iter()
-        .map(|&(scenario, case, kind, own)| {
-            let run = run_case(scenario, kind, &case, own).map_err(|source| Error::Run {
-                run: format!(
-                    "{kind} run with deviation {:?} mm, mass uncertainty {} and io_delay {}",
-                    case.deviation_mm, case.mass_uncertainty, scenario.model.io_delay
-                ),
-                source,
-            });
-            bar.inc(1);
-            let run = run?;
-            if own {
-                done(&run)?;
-            }
-            Ok::<_, Error>(run)
+        .par_chunks(batch::LANES)
+        .flat_map_iter(|chunk| {
+            let runs = run_batch(chunk);
+            runs.into_iter()
+                .zip(chunk)
+                .map(|(run, &(scenario, case, kind, own))| {
+                    let run = run.map_err(|source| Error::Run {
+                    run: format!(
+                        "{kind} run with deviation {:?} mm, mass uncertainty {} and io_delay {}",
+                        case.deviation_mm, case.mass_uncertainty, scenario.model.io_delay
+                    ),
+                    source,
+                });
+                    bar.inc(1);
+                    let run = run?;
+                    if own {
+                        done(&run)?;
+                    }
+                    Ok::<_, Error>(run)
+                })
         })
         .collect::<Result<_, _>>()?;
     bar.finish_and_clear();
