@@ -1,6 +1,6 @@
 //! `quadleg`: the study command line.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -67,10 +67,11 @@ enum Command {
         #[arg(long, value_enum, default_value_t = KernelArg::Batched)]
         kernel: KernelArg,
         /// A `quadleg study` output directory: the report sets its verdicts on
-        /// claims 4 and 5 beside the map's. Without its summary.json there,
-        /// the report leaves them out; the study is not run again.
-        #[arg(long, default_value = "results")]
-        study: PathBuf,
+        /// claims 4 and 5 beside the map's; the study is not run again.
+        /// Without it, `results` if its summary.json is a study's (a warning
+        /// if it is not); otherwise the report leaves them out.
+        #[arg(long)]
+        study: Option<PathBuf>,
     },
     /// Print the default scenario, with every model parameter, as TOML.
     Defaults,
@@ -182,7 +183,15 @@ fn run(cli: Cli) -> Result<(), quadleg_study::Error> {
                 return Ok(());
             }
             let start = Instant::now();
-            let study = map::StudyClaims::read(&study)?;
+            let study = match study {
+                Some(dir) => map::StudyClaims::read(&dir)?,
+                // The default: a broken or older summary there is not this
+                // command's to refuse, only to leave out.
+                None => map::StudyClaims::read(Path::new("results")).unwrap_or_else(|e| {
+                    eprintln!("quadleg: warning: {e}; the report leaves the study's verdicts out");
+                    None
+                }),
+            };
             let (study, engine) = (study.as_ref(), kernel.engine());
             let map = match table {
                 Some(table) => map::report_table(&scenario, &table, &out, !quiet, engine, study)?,
