@@ -2,7 +2,8 @@
 lane by lane (`--kernel portable`) and one run at a time (`--kernel scalar`)
 write the same files, byte for byte: over the whole default map, and with the
 portable kernel over a smaller one (the Rust tests hold it to the scalar runs
-over the study)."""
+over the study). And the report takes claims 4 and 5 from a study's summary,
+never by running the study again."""
 
 import subprocess
 
@@ -42,3 +43,38 @@ def test_the_portable_kernel_is_the_batched_one(tmp_path):
     batched = run_map(tmp_path / "batched", "--scenario", scenario)
     portable = run_map(tmp_path / "portable", "--scenario", scenario, "--kernel", "portable")
     assert batched == portable
+
+
+SMALL = """
+controllers = ["SMC", "TJ", "ATJ"]
+mass_uncertainty = [0.0, 0.3]
+deviation_mm = [10.0]
+directions = [[5.0, 1.0, -3.0]]
+"""
+
+
+def test_the_report_takes_a_studys_verdicts_and_refuses_a_summary_that_is_not_one(tmp_path):
+    scenario = tmp_path / "small.toml"
+    scenario.write_text(SMALL)
+
+    def quadleg(*args):
+        return subprocess.run([str(QUADLEG), *map(str, args)], capture_output=True, text=True, timeout=300, cwd=tmp_path)
+
+    # No results/ here: the report says that nothing is set beside the map.
+    done = quadleg("map", "--quiet", "--scenario", scenario, "--out", "none")
+    assert done.returncode == 0, done.stderr
+    assert "No study's verdicts" in (tmp_path / "none/report.md").read_text()
+    # The study's own summary: its verdicts, named by where they came from.
+    assert quadleg("study", "--quiet", "--out", "results").returncode == 0
+    done = quadleg("map", "--quiet", "--scenario", scenario, "--out", "with")
+    assert done.returncode == 0, done.stderr
+    assert "the study in `results/summary.json` says it" in (tmp_path / "with/report.md").read_text()
+    # A summary that is not a study's: refused when named, before anything runs;
+    # only a warning when it is the default one.
+    (tmp_path / "results/summary.json").write_text('{"claims": []}')
+    done = quadleg("map", "--quiet", "--scenario", scenario, "--out", "named", "--study", "results")
+    assert done.returncode != 0 and "results/summary.json is not a study's summary.json" in done.stderr
+    assert not (tmp_path / "named").exists()
+    done = quadleg("map", "--quiet", "--scenario", scenario, "--out", "implicit")
+    assert done.returncode == 0 and "warning" in done.stderr, done.stderr
+    assert "No study's verdicts" in (tmp_path / "implicit/report.md").read_text()
