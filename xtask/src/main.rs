@@ -41,8 +41,11 @@ commands:
           tests (not part of `test`: two builds and the aarch64 bridge)
   cross   the robot computer's binaries for aarch64: quadleg-plant, quadleg-run
           and quadleg-bridge in target/cross/ (not part of `test`)
-  bench   every criterion benchmark, then fmpy's, each platform's, the bridge's and the
-          real-time benchmarks
+  bench   every criterion benchmark, then fmpy's, each platform's, the bridge's, the
+          kernel's beside its anchor (4bc3941) and the real-time benchmarks
+  bench-kernel  only the kernel's: the map, the study and the FMU beside the anchor,
+          which it builds in target/anchor-4bc3941 on first use (this tree's
+          FMU host-only, as `fmu --host-only` leaves it)
   generate  rewrite the generated contracts: docs/ipc.md's tables, python/quadleg_ipc.py,
           urdf/quadleg_leg.urdf, docs/figures/leg_nominal.png, modelDescription/,
           docs/parameters.md and the third-party licence lists in licenses/
@@ -56,6 +59,7 @@ fn main() -> ExitCode {
     let result = match args.first().map(String::as_str) {
         Some("test") => test(),
         Some("bench") => bench(),
+        Some("bench-kernel") => bench_kernel(),
         Some("fmu") => match args.get(1).map(String::as_str) {
             None => fmu(&Platform::ALL),
             Some("--host-only") => fmu(&[Platform::X86_64Linux]),
@@ -358,6 +362,32 @@ fn fuzz(n: &str) -> Result {
         .env("QUADLEG_FUZZ_SEQUENCES", n))
 }
 
+/// `bench_kernel.py`: this tree's map, study and FMU beside the anchor's.
+fn kernel_beside_anchor(python: &Path, fmu: &Path) -> Result {
+    let (anchor, anchor_fmu) = anchor::build()?;
+    run(Command::new(python)
+        .arg("tests/python/bench_kernel.py")
+        .arg(root().join("target/release/quadleg"))
+        .arg(fmu)
+        .arg(anchor)
+        .arg(anchor_fmu)
+        .current_dir(root()))
+}
+
+fn bench_kernel() -> Result {
+    run(cargo().args([
+        "build",
+        "--release",
+        "-p",
+        "quadleg-study",
+        "--bin",
+        "quadleg",
+    ]))?;
+    let fmu = fmu(&[Platform::X86_64Linux])?;
+    let python = venv()?;
+    kernel_beside_anchor(&python, &fmu)
+}
+
 fn bench() -> Result {
     run(cargo().args(["bench", "--workspace"]))?;
     let fmu = fmu(&Platform::ALL)?;
@@ -392,14 +422,7 @@ fn bench() -> Result {
         .arg(root().join("target/release/quadleg"))
         .arg(&fmu)
         .current_dir(root()))?;
-    let (anchor, anchor_fmu) = anchor::build()?;
-    run(Command::new(&python)
-        .arg("tests/python/bench_kernel.py")
-        .arg(root().join("target/release/quadleg"))
-        .arg(&fmu)
-        .arg(anchor)
-        .arg(anchor_fmu)
-        .current_dir(root()))?;
+    kernel_beside_anchor(&python, &fmu)?;
     // The real-time benchmark plots its histograms; only it needs matplotlib.
     run(pip_install(&python).arg("matplotlib==3.11.2"))?;
     run(Command::new(&python)
