@@ -11,7 +11,7 @@
 //! LDLᵀ factorisation with one reciprocal per pivot and no square root.
 
 use crate::error::Error;
-use crate::kinematics::{Trig, arm_point};
+use crate::kinematics::{Trig, arm_jacobian_of, arm_point};
 use crate::lanes::{Lanes4, Real};
 use crate::{Leg, Mat3, Vec3};
 
@@ -164,21 +164,14 @@ pub fn bias<T: Real>(d: &Terms<T>, [w1, w2, w3]: [T; 3]) -> [T; 3] {
 
 /// The gravity torque G(q) = ∂U/∂q = −Σ mᵢ Jcᵢᵀ g.
 ///
-/// The COM Jacobians are linear in their three lengths, so the mass-weighted
-/// sum of the three is one Jacobian of the mass-weighted lengths; its third
-/// row's first entry is zero.
+/// [`arm_jacobian_of`] is linear in its three lengths, so the mass-weighted
+/// sum of the three COM Jacobians is one Jacobian of the mass-weighted lengths.
 #[inline(always)]
 pub fn gravity_of<T: Real>(p: &Params<T>, t: &Trig<T>) -> [T; 3] {
-    let (o, a, b) = (p.g_offset, p.g_thigh, p.g_shank);
+    let j = arm_jacobian_of(p.g_offset, p.g_thigh, p.g_shank, t);
     let [gx, gy, gz] = p.gravity;
-    let reach = a * t.c2 + b * t.c23;
-    let height = a * t.s2 + b * t.s23;
-    let b3 = b * t.s23;
-    [
-        -((-o * t.c1 - t.s1 * reach) * gx + (-o * t.s1 + t.c1 * reach) * gy),
-        -((-t.c1 * height) * gx + (-t.s1 * height) * gy + reach * gz),
-        -((-t.c1 * b3) * gx + (-t.s1 * b3) * gy + b * t.c23 * gz),
-    ]
+    let column = |c: usize| -(j[0][c] * gx + j[1][c] * gy + j[2][c] * gz);
+    [column(0), column(1), column(2)]
 }
 
 /// q̈ = M⁻¹ (τ − C q̇ − G) in every lane, and where M was positive definite.

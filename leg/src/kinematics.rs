@@ -67,20 +67,30 @@ pub fn arm_point(offset: f64, a: f64, b: f64, t: &Trig) -> Vec3 {
 /// ∂[`arm_point`]/∂q (paper eq. 14 for the foot).
 #[inline]
 pub fn arm_jacobian(offset: f64, a: f64, b: f64, t: &Trig) -> Mat3 {
+    let [r0, r1, r2] = arm_jacobian_of(offset, a, b, t);
+    Mat3::new(
+        r0[0], r0[1], r0[2], r1[0], r1[1], r1[2], r2[0], r2[1], r2[2],
+    )
+}
+
+/// [`arm_jacobian`] in any [`Real`], by rows: the dynamics' gravity term takes
+/// it in lanes.
+#[inline(always)]
+pub fn arm_jacobian_of<T: Real>(offset: T, a: T, b: T, t: &Trig<T>) -> [[T; 3]; 3] {
     let reach = a * t.c2 + b * t.c23;
     let height = a * t.s2 + b * t.s23;
     let b3 = b * t.s23;
-    Mat3::new(
-        -offset * t.c1 - t.s1 * reach,
-        -t.c1 * height,
-        -t.c1 * b3,
-        -offset * t.s1 + t.c1 * reach,
-        -t.s1 * height,
-        -t.s1 * b3,
-        0.0,
-        reach,
-        b * t.c23,
-    )
+    [
+        [-offset * t.c1 - t.s1 * reach, -t.c1 * height, -t.c1 * b3],
+        [-offset * t.s1 + t.c1 * reach, -t.s1 * height, -t.s1 * b3],
+        [T::splat(0.0), reach, b * t.c23],
+    ]
+}
+
+/// The foot Jacobian from the sines and cosines of q, which FK or J̇q̇ take too.
+#[inline]
+pub fn jacobian_at(leg: &Leg, t: &Trig) -> Mat3 {
+    arm_jacobian(leg.l1(), leg.l2(), leg.l3(), t)
 }
 
 /// Foot position p = FK(q) in {0}.
@@ -92,7 +102,7 @@ pub fn fk(leg: &Leg, q: &Vec3) -> Vec3 {
 /// The foot Jacobian J(q) = ∂p/∂q.
 #[inline]
 pub fn jacobian(leg: &Leg, q: &Vec3) -> Mat3 {
-    arm_jacobian(leg.l1(), leg.l2(), leg.l3(), &Trig::new(q))
+    jacobian_at(leg, &Trig::new(q))
 }
 
 /// FK(q) and J(q) from one set of sines and cosines: what TJ and ATJ need
@@ -100,8 +110,10 @@ pub fn jacobian(leg: &Leg, q: &Vec3) -> Mat3 {
 #[inline]
 pub fn fk_and_jacobian(leg: &Leg, q: &Vec3) -> (Vec3, Mat3) {
     let t = Trig::new(q);
-    let (l1, l2, l3) = (leg.l1(), leg.l2(), leg.l3());
-    (arm_point(l1, l2, l3, &t), arm_jacobian(l1, l2, l3, &t))
+    (
+        arm_point(leg.l1(), leg.l2(), leg.l3(), &t),
+        jacobian_at(leg, &t),
+    )
 }
 
 /// J̇(q, q̇) q̇: the foot acceleration when q̈ = 0, so that p̈ = J q̈ + J̇ q̇.

@@ -1,7 +1,7 @@
 //! Sliding mode control in joint space (paper eqs. 3–11; docs/model.md §4).
 
 use quadleg_leg::dynamics::inverse_dynamics;
-use quadleg_leg::kinematics::{Trig, arm_jacobian, ik_near, jdot_qdot_at};
+use quadleg_leg::kinematics::{Trig, ik_near, jacobian_at, jdot_qdot_at};
 use quadleg_leg::{Leg, Vec3};
 use serde::{Deserialize, Serialize};
 
@@ -43,7 +43,7 @@ impl Smc {
         let r = self.path.eval(t);
         let q = ik_near(&self.leg, &r.p, near)?;
         let trig = Trig::new(&q);
-        let j_inv = arm_jacobian(self.leg.l1(), self.leg.l2(), self.leg.l3(), &trig)
+        let j_inv = jacobian_at(&self.leg, &trig)
             .try_inverse()
             .ok_or_else(|| Error::Control {
                 controller: "SMC",
