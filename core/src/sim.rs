@@ -3,13 +3,13 @@
 //! The study and the FMU's embedded mode both drive this type, so their numbers agree
 //! bit for bit.
 
+use std::cell::Cell;
+
 use quadleg_leg::kinematics::{fk, ik};
 use quadleg_leg::{Leg, Plant, State, Vec3};
 use serde::{Deserialize, Serialize};
 
 use crate::Error;
-use std::cell::Cell;
-
 use crate::config::{Config, PathConfig};
 use crate::control::{AnyController, Command, Controller, ControllerKind};
 use crate::metrics::Metrics;
@@ -83,16 +83,12 @@ pub struct ClosedLoop<P = Plant> {
 /// thousands of runs share them: each thread remembers the last inputs that
 /// passed, and a run with the same ones is not checked again.
 pub fn check_path_reachable(config: &Config) -> Result<(), Error> {
-    type Checked = (Leg, PathConfig, f64, u64);
+    // The ticks follow from the path's duration and the period.
+    type Checked = (Leg, PathConfig, f64);
     thread_local! {
         static PASSED: Cell<Option<Checked>> = const { Cell::new(None) };
     }
-    let inputs = (
-        config.leg,
-        config.path,
-        config.control_period,
-        config.ticks(),
-    );
+    let inputs = (config.leg, config.path, config.control_period);
     if PASSED.get() == Some(inputs) {
         return Ok(());
     }

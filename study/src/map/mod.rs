@@ -23,6 +23,7 @@ pub use scenario::{MapScenario, Point};
 
 use crate::Error;
 use crate::batch;
+use crate::config::Config;
 use crate::output_dir::Output;
 
 /// Runs per batch: enough to keep both cores busy between writes.
@@ -88,6 +89,35 @@ pub fn rows(scenario: &MapScenario, range: std::ops::Range<u64>) -> Result<Vec<R
         .collect())
 }
 
+/// The rows of `points`, in their order, on every core: neighbours, which share
+/// their ticks and substeps, go as the lanes of one batch. `done(n)` hears of
+/// each batch's n rows.
+fn run_points(
+    scenario: &MapScenario,
+    base: &Config,
+    points: Vec<Point>,
+    engine: Engine,
+    done: impl Fn(usize) + Sync,
+) -> Vec<Row> {
+    let mut points = points.into_iter().peekable();
+    let mut groups = Vec::new();
+    while points.peek().is_some() {
+        groups.push(points.by_ref().take(batch::LANES).collect::<Vec<Point>>());
+    }
+    groups
+        .into_par_iter()
+        .flat_map_iter(|group| {
+            let runs = group
+                .into_iter()
+                .map(|p| (scenario.config_for(base, &p), p))
+                .collect();
+            let rows = row::run_many(runs, engine);
+            done(rows.len());
+            rows
+        })
+        .collect()
+}
+
 /// Runs every grid point with `engine`, handing each batch of rows (in index
 /// order) to `write`, then finds every line's boundary.
 pub fn run(
@@ -104,22 +134,8 @@ pub fn run(
     let mut start = 0;
     while start < len {
         let end = (start + BATCH as u64).min(len);
-        // Neighbours on the grid share their ticks and substeps: lanes of one batch.
-        let groups: Vec<u64> = (start..end).step_by(batch::LANES).collect();
-        let batch: Vec<Row> = groups
-            .into_par_iter()
-            .flat_map_iter(|g| {
-                let points = (g..(g + batch::LANES as u64).min(end))
-                    .map(|i| {
-                        let point = scenario.point(i);
-                        (scenario.config_for(&base, &point), point)
-                    })
-                    .collect();
-                let rows = row::run_many(points, engine);
-                runs.inc(rows.len() as u64);
-                rows
-            })
-            .collect();
+        let points = (start..end).map(|i| scenario.point(i)).collect();
+        let batch = run_points(scenario, &base, points, engine, |n| runs.inc(n as u64));
         write(&batch)?;
         kept.extend(batch.iter().map(Kept::of));
         start = end;
@@ -143,20 +159,10 @@ pub fn bound(
     let nominal: Vec<Point> = (0..kept.len() / per_plane)
         .map(|p| scenario.reference(&scenario.point((p * per_plane) as u64)))
         .collect();
-    let run_all = |points: Vec<Point>| -> Vec<Row> {
-        let chunks: Vec<Vec<Point>> = points.chunks(batch::LANES).map(<[Point]>::to_vec).collect();
-        chunks
-            .into_par_iter()
-            .flat_map_iter(|chunk| {
-                let points = chunk
-                    .into_iter()
-                    .map(|p| (scenario.config_for(&base, &p), p))
-                    .collect();
-                row::run_many(points, engine)
-            })
-            .collect()
-    };
-    let references: Vec<Kept> = run_all(nominal).iter().map(Kept::of).collect();
+    let references: Vec<Kept> = run_points(scenario, &base, nominal, engine, |_| ())
+        .iter()
+        .map(Kept::of)
+        .collect();
     let lines = bar(progress, 0, "boundaries");
     lines.set_message("bisection runs");
     let searches = kept
@@ -169,9 +175,7 @@ pub fn bound(
         .collect();
     let boundaries = boundary::find_all(scenario, searches, |points| {
         lines.inc_length(points.len() as u64);
-        let rows = run_all(points);
-        lines.inc(rows.len() as u64);
-        rows
+        run_points(scenario, &base, points, engine, |n| lines.inc(n as u64))
     });
     lines.finish_and_clear();
     Ok(Map {
