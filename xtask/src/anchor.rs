@@ -6,7 +6,7 @@
 use std::path::PathBuf;
 use std::process::Command;
 
-use super::{Result, root, run};
+use super::{BUILD_QUADLEG, Result, root, run};
 
 /// The commit the kernel's goals are measured against.
 pub const COMMIT: &str = "4bc3941";
@@ -27,14 +27,7 @@ pub fn build() -> Result<(PathBuf, PathBuf)> {
         c.current_dir(&dir).env_remove("CARGO_TARGET_DIR");
         c
     };
-    run(cargo().args([
-        "build",
-        "--release",
-        "-p",
-        "quadleg-study",
-        "--bin",
-        "quadleg",
-    ]))?;
+    run(cargo().args(BUILD_QUADLEG))?;
     run(cargo().args(["xtask", "fmu", "--host-only"]))?;
     Ok((
         dir.join("target/release/quadleg"),

@@ -199,6 +199,9 @@ fn test() -> Result {
     no_rebuilds()
 }
 
+/// The README's build of the study and map command.
+const BUILD_QUADLEG: &[&str] = &["build", "--release", "--bin", "quadleg"];
+
 /// After everything `test` built, a plain `cargo build --release` and `cargo
 /// test --release` compile no dependency again: every command resolves the same
 /// features for what it shares with the others (docs/architecture.md,
@@ -208,7 +211,7 @@ fn test() -> Result {
 /// `-p`) resolves features over the whole workspace, as a plain build does.
 const DOCUMENTED_BUILDS: [&[&str]; 7] = [
     &["xtask", "fmu"],
-    &["build", "--release", "--bin", "quadleg"],
+    BUILD_QUADLEG,
     &["build", "--release", "--bin", "quadleg-run"],
     &["build", "--release", "--bin", "quadleg-bridge"],
     &["build", "--release", "--bin", "quadleg-plant"],
@@ -375,14 +378,7 @@ fn kernel_beside_anchor(python: &Path, fmu: &Path) -> Result {
 }
 
 fn bench_kernel() -> Result {
-    run(cargo().args([
-        "build",
-        "--release",
-        "-p",
-        "quadleg-study",
-        "--bin",
-        "quadleg",
-    ]))?;
+    run(cargo().args(BUILD_QUADLEG))?;
     let fmu = fmu(&[Platform::X86_64Linux])?;
     let python = venv()?;
     kernel_beside_anchor(&python, &fmu)
