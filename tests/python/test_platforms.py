@@ -375,6 +375,10 @@ def test_the_aarch64_plant_and_runner_run_in_real_time_under_qemu_as_native(tmp_
     assert max(arm) >= PERIODS and max(nat) >= PERIODS, "both runs reach t_f"
     on_time = 0
     for k in range(PERIODS):
+        # A period the runner slept through has no row (docs/ipc.md: it steps
+        # the controller through it unsent): like a miss, the runs part there.
+        if k not in arm or k not in nat:
+            break
         (sa, applied_a, ta), (sn, applied_n, tn) = arm[k], nat[k]
         if (sa | sn) & STATE_MISSED:
             break
